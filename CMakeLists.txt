@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.22)
+project(mavplan VERSION 0.1.0 LANGUAGES CXX)
+
+# Plugin ABI version: see framework/include/mavplan/version.hpp.in for when to bump it.
+set(MAVPLAN_PLUGIN_ABI_VERSION 1)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Sanitizers for the test suite: -DMAVPLAN_SANITIZE=address (ASan + UBSan) or thread (TSan).
+set(MAVPLAN_SANITIZE "" CACHE STRING "Sanitizer: '', address or thread")
+if(MAVPLAN_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(MAVPLAN_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT MAVPLAN_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "MAVPLAN_SANITIZE must be '', 'address' or 'thread', not '${MAVPLAN_SANITIZE}'")
+endif()
+
+# ccache makes CI rebuilds on a reused machine cheap; harmless when absent.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+add_compile_options(-Wall -Wextra)
+
+# Build tree mirrors the install tree, so the default plugin directory
+# (<dir of libmavplan_framework.so>/mavplan/plugins) works in both.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(MAVPLAN_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/mavplan/plugins)
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib;$ORIGIN/../..")
+
+find_package(ompl REQUIRED)
+find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+# PCL: its CMake config pulls in VTK, whose Debian config then fails on a missing MPI target,
+# and takes seconds to run. We need only a few PCL libraries, so locate them directly.
+find_path(PCL_INCLUDE_DIRS pcl/point_types.h PATH_SUFFIXES pcl-1.13 pcl-1.12 pcl-1.11 REQUIRED)
+set(PCL_LIBRARIES "")
+foreach(component common io)
+  find_library(PCL_${component}_LIBRARY pcl_${component} REQUIRED)
+  list(APPEND PCL_LIBRARIES ${PCL_${component}_LIBRARY})
+endforeach()
+
+include(cmake/MavplanPlugin.cmake)
+
+add_subdirectory(framework)
+add_subdirectory(planners)
+add_subdirectory(samplers)
+add_subdirectory(plugins)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,37 @@
+configure_file(include/mavplan/version.hpp.in ${PROJECT_BINARY_DIR}/include/mavplan/version.hpp @ONLY)
+
+# The core: plugin loader, config, registry, collision checking, planning. No PCL here.
+add_library(mavplan_framework SHARED
+  src/config.cpp
+  src/drone.cpp
+  src/geometry.cpp
+  src/ompl_collision.cpp
+  src/params.cpp
+  src/planning.cpp
+  src/plugin_loader.cpp
+  src/plugin_description.cpp
+  src/plugin_kind.cpp
+  src/registry.cpp
+  src/sampler_usage.cpp
+  src/world.cpp
+)
+add_library(mavplan::framework ALIAS mavplan_framework)
+target_include_directories(mavplan_framework PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  ${OMPL_INCLUDE_DIRS})
+target_link_libraries(mavplan_framework
+  PUBLIC ${OMPL_LIBRARIES} Eigen3::Eigen yaml-cpp
+  PRIVATE fcl ${OCTOMAP_LIBRARIES} ${CMAKE_DL_LIBS})
+target_compile_definitions(mavplan_framework PRIVATE
+  MAVPLAN_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+# World and problem files (YAML primitives, OctoMap, PCD). Separate so only it links PCL.
+add_library(mavplan_world_io SHARED src/world_loader.cpp src/pcd_loader.cpp)
+add_library(mavplan::world_io ALIAS mavplan_world_io)
+target_link_libraries(mavplan_world_io PUBLIC mavplan_framework PRIVATE ${OCTOMAP_LIBRARIES} ${PCL_LIBRARIES})
+target_include_directories(mavplan_world_io PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_include_directories(mavplan_world_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+add_executable(mavplan cli/main.cpp cli/cmd_plugins.cpp cli/cmd_plan.cpp cli/cmd_planners.cpp cli/json_output.cpp)
+target_link_libraries(mavplan PRIVATE mavplan_world_io nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -1,0 +1,31 @@
+// mavplan: the command-line tool. Subcommands live in cmd_*.cpp.
+#include "commands.hpp"
+
+#include <mavplan/errors.hpp>
+#include <mavplan/version.hpp>
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"mavplan " MAVPLAN_VERSION_STRING
+               ": real-time long-range local replanning for MAVs, on OMPL.\n"
+               "Exit status: 0 success, 1 not solved, 2 bad input."};
+  app.set_version_flag("--version", MAVPLAN_VERSION_STRING);
+  app.require_subcommand(1);
+  mavplan::cli::Action run;
+  mavplan::cli::addPluginsCommand(app, run);
+  mavplan::cli::addPlannersCommand(app, run);
+  mavplan::cli::addPlanCommand(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    return run ? run() : 2;
+  } catch (const mavplan::Error& e) {
+    std::cerr << "mavplan: error: " << e.what() << "\n";
+    return 2;
+  }
+}

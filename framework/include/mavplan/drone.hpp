@@ -1,0 +1,77 @@
+#pragma once
+// Plugin kind "drone": the vehicle. Modelled on aerostack2's platform: public non-virtual
+// methods enforce the platform state machine, and implementations fill in protected hooks,
+// so no backend can accept a velocity command while landed or skip the emergency state.
+#include <mavplan/geometry.hpp>
+#include <mavplan/map.hpp>
+
+#include <functional>
+#include <mutex>
+#include <string>
+
+namespace mavplan {
+
+enum class PlatformState { Disarmed, Landed, TakingOff, Flying, Landing, Emergency };
+const char* toString(PlatformState state);
+
+struct Odometry {
+  double stamp_s = 0.0;
+  Pose pose;
+  Vec3 velocity_mps = Vec3::Zero();  // world frame
+  double yaw_rate_rps = 0.0;
+};
+
+// Velocity in the world frame plus yaw rate: the paper's control output.
+struct VelocityCommand {
+  double stamp_s = 0.0;
+  Vec3 velocity_mps = Vec3::Zero();
+  double yaw_rate_rps = 0.0;
+};
+
+class DroneInterface {
+ public:
+  using CloudCallback = std::function<void(const PointCloud& sensor_frame, const Pose& sensor_pose)>;
+  using OdometryCallback = std::function<void(const Odometry&)>;
+
+  virtual ~DroneInterface() = default;
+
+  // State transitions. Each returns false, leaving the state unchanged, when the transition
+  // is not allowed from the current state or the backend refuses it.
+  bool arm();                        // Disarmed -> Landed
+  bool disarm();                     // Landed -> Disarmed
+  bool takeOff(double altitude_m);   // Landed -> TakingOff -> Flying
+  bool land();                       // Flying -> Landing -> Landed
+  void emergencyStop();              // any -> Emergency; the backend must stop the motors or hover
+
+  // Accepted only while Flying; otherwise refused (returns false) and the backend is not called.
+  bool sendVelocity(const VelocityCommand& command);
+
+  PlatformState state() const;
+
+  // Callbacks are set before start() and invoked from the backend's threads.
+  void setCloudCallback(CloudCallback callback) { cloud_callback_ = std::move(callback); }
+  void setOdometryCallback(OdometryCallback callback) { odometry_callback_ = std::move(callback); }
+
+ protected:
+  virtual bool onArm() = 0;
+  virtual bool onDisarm() = 0;
+  virtual bool onTakeOff(double altitude_m) = 0;  // returns once airborne at altitude
+  virtual bool onLand() = 0;                      // returns once on the ground
+  virtual void onEmergencyStop() = 0;
+  virtual bool onSendVelocity(const VelocityCommand& command) = 0;
+
+  // For backends: deliver data to the registered callbacks.
+  void publishCloud(const PointCloud& sensor_frame, const Pose& sensor_pose) const;
+  void publishOdometry(const Odometry& odometry) const;
+
+ private:
+  bool transition(PlatformState from, PlatformState via, PlatformState to,
+                  const std::function<bool()>& hook);
+  mutable std::mutex state_mutex_;
+  PlatformState state_ = PlatformState::Disarmed;
+  bool transition_in_progress_ = false;  // guarded by state_mutex_; see drone.cpp
+  CloudCallback cloud_callback_;
+  OdometryCallback odometry_callback_;
+};
+
+}  // namespace mavplan

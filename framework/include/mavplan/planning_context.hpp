@@ -1,0 +1,16 @@
+#pragma once
+// What a planner plugin may know about the query beyond OMPL's SpaceInformation: the obstacles
+// (for nearest-obstacle queries) and the target trajectory the path should stay close to.
+#include <mavplan/geometry.hpp>
+#include <mavplan/obstacle_query.hpp>
+
+namespace mavplan {
+
+struct PlanningContext {
+  ObstacleQueryPtr obstacles;  // may be null when a plugin is only being described
+  RobotBody robot;
+  Path3 target_trajectory;     // empty = straight line start -> goal
+  Aabb bounds;
+};
+
+}  // namespace mavplan

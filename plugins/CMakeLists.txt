@@ -1,0 +1,1 @@
+# Map and drone plugins (perception and executive issues) are added here.

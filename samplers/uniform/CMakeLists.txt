@@ -1,0 +1,1 @@
+mavplan_add_plugin(mavplan_uniform_sampler SOURCES uniform_sampler.cpp)

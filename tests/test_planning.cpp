@@ -1,0 +1,160 @@
+// Planning queries end to end: every stock planner solves the example worlds with paths that an
+// independent analytic checker finds collision-free; bad queries fail clearly.
+#include <mavplan/planning.hpp>
+
+#include <ompl/util/Console.h>
+
+#include "analytic_world.hpp"
+#include "test_helpers.hpp"
+
+using namespace mavplan;
+using mavplan::test::messageOf;
+using mavplan::test::sourceConfig;
+using mavplan::test::writeTestFile;
+
+namespace {
+
+const PlannerRegistry& registry() {
+  static const PlannerRegistry r = [] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    return PlannerRegistry::fromFile(sourceConfig("planners.yaml"));
+  }();
+  return r;
+}
+
+PlanResult planWith(const std::string& planner, const PlanningProblem& problem, double time_limit_s = 5.0) {
+  PlanRequest request;
+  request.planner_id = planner;
+  request.time_limit_s = time_limit_s;
+  return plan(registry(), problem, request);
+}
+
+// The solution starts at the start, ends at the goal and is free by the analytic oracle,
+// sampled every millimetre.
+void expectSolvedAndFree(const PlanResult& r, const PlanningProblem& problem, const std::string& problem_file) {
+  ASSERT_TRUE(r.solved) << r.planner_id << " on " << problem_file << ": " << r.status;
+  ASSERT_TRUE(r.exact);
+  ASSERT_GE(r.waypoints.size(), 2u);
+  EXPECT_LT((r.waypoints.front() - problem.start).norm(), 1e-9);
+  EXPECT_LT((r.waypoints.back() - problem.goal).norm(), 1e-6);
+  EXPECT_NEAR(r.length_m, pathLength(r.waypoints), 1e-9);
+  const auto truth = mavplan::test::AnalyticWorld::fromProblemFile(problem_file);
+  const auto check = truth.checkPath(r.waypoints, problem.robot, 1e-3);
+  EXPECT_TRUE(check.free) << r.planner_id << " on " << problem_file << ": " << check.describe();
+}
+
+// A closed box shell around (8, 8, 8): unreachable from outside.
+const char* kShell =
+    "world:\n  bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n  obstacles:\n"
+    "    - {type: box, center: [8, 8, 6.9], size: [2.4, 2.4, 0.2]}\n"
+    "    - {type: box, center: [8, 8, 9.1], size: [2.4, 2.4, 0.2]}\n"
+    "    - {type: box, center: [6.9, 8, 8], size: [0.2, 2.4, 2.4]}\n"
+    "    - {type: box, center: [9.1, 8, 8], size: [0.2, 2.4, 2.4]}\n"
+    "    - {type: box, center: [8, 6.9, 8], size: [2.4, 0.2, 2.4]}\n"
+    "    - {type: box, center: [8, 9.1, 8], size: [2.4, 0.2, 2.4]}\n"
+    "robot: {shape: sphere, radius_m: 0.2}\n";
+
+}  // namespace
+
+class EveryStockPlanner : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryStockPlanner, SolvesThePrimitiveWorldWithACollisionFreePath) {
+  const std::string file = sourceConfig("problems/boxes.yaml");
+  const PlanningProblem problem = loadProblem(file);
+  expectSolvedAndFree(planWith(GetParam(), problem), problem, file);
+}
+
+INSTANTIATE_TEST_SUITE_P(Planning, EveryStockPlanner,
+                         ::testing::Values("rrtconnect", "rrt", "rrtstar", "rrtstar_uniform", "rrtstar_anytime",
+                                           "informed_rrtstar", "sorrtstar", "bitstar", "prmstar", "lazyprmstar",
+                                           "fmtstar"));
+
+class EveryExampleProblem : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryExampleProblem, IsSolvedCollisionFreeByTreeAndOptimalPlanners) {
+  const std::string file = sourceConfig("problems/" + GetParam());
+  const PlanningProblem problem = loadProblem(file);
+  for (const char* planner : {"rrtconnect", "rrtstar", "bitstar"}) expectSolvedAndFree(planWith(planner, problem), problem, file);
+}
+
+INSTANTIATE_TEST_SUITE_P(Planning, EveryExampleProblem,
+                         ::testing::Values("boxes.yaml", "forest.yaml", "wall_box_robot.yaml", "octomap.yaml",
+                                           "point_cloud.yaml"));
+
+TEST(Planning, RegistryPlannersCoverEveryConfiguredId) {
+  // Keeps the parameter list above honest: a planner added to planners.yaml must be tested.
+  std::vector<std::string> tested = {"rrtconnect", "rrt", "rrtstar", "rrtstar_uniform", "rrtstar_anytime",
+                                     "informed_rrtstar", "sorrtstar", "bitstar", "prmstar", "lazyprmstar", "fmtstar"};
+  std::sort(tested.begin(), tested.end());
+  auto ids = registry().plannerIds();
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(ids, tested);
+}
+
+TEST(Planning, OccupiedStartAndGoalAreClearErrorsNamingTheObstacle) {
+  PlanningProblem problem = loadProblem(sourceConfig("problems/boxes.yaml"));
+  problem.start = Vec3(5, 5, 4);  // inside the slab
+  auto msg = messageOf<PlanningQueryError>([&] { planWith("rrtconnect", problem); });
+  EXPECT_CONTAINS(msg, "start (5, 5, 4) is occupied");
+  EXPECT_CONTAINS(msg, "box");
+  try {
+    planWith("rrtconnect", problem);
+  } catch (const PlanningQueryError& e) {
+    EXPECT_EQ(e.code(), PlanningQueryError::Code::StartOccupied);
+  }
+  problem = loadProblem(sourceConfig("problems/boxes.yaml"));
+  problem.goal = Vec3(5.3, 5, 4);  // the robot sphere reaches into the slab's face
+  msg = messageOf<PlanningQueryError>([&] { planWith("rrtstar", problem); });
+  EXPECT_CONTAINS(msg, "goal (5.3, 5, 4) is occupied");
+  try {
+    planWith("rrtstar", problem);
+  } catch (const PlanningQueryError& e) {
+    EXPECT_EQ(e.code(), PlanningQueryError::Code::GoalOccupied);
+  }
+}
+
+TEST(Planning, OutOfBoundsEndpointsAreClearErrors) {
+  PlanningProblem problem = loadProblem(sourceConfig("problems/boxes.yaml"));
+  problem.goal = Vec3(11, 5, 5);
+  try {
+    planWith("rrtconnect", problem);
+    ADD_FAILURE() << "expected an error";
+  } catch (const PlanningQueryError& e) {
+    EXPECT_EQ(e.code(), PlanningQueryError::Code::GoalOutOfBounds);
+    EXPECT_CONTAINS(e.what(), "outside the world bounds");
+  }
+}
+
+TEST(Planning, UnreachableGoalEndsAtTheTimeLimitUnsolved) {
+  const std::string file =
+      writeTestFile("unreachable.yaml", std::string(kShell) + "start: [1, 1, 1]\ngoal: [8, 8, 8]\n");
+  const PlanningProblem problem = loadProblem(file);
+  for (const char* planner : {"rrtconnect", "rrtstar", "prmstar", "bitstar"}) {
+    const PlanResult r = planWith(planner, problem, 0.3);
+    EXPECT_FALSE(r.solved) << planner;
+    EXPECT_FALSE(r.exact) << planner;
+    // Whatever OMPL returns (an approximate path or nothing) must still be collision-free.
+    if (!r.waypoints.empty()) {
+      const auto check = mavplan::test::AnalyticWorld::fromProblemFile(file).checkPath(r.waypoints, problem.robot);
+      EXPECT_TRUE(check.free) << planner << ": " << check.describe();
+    }
+  }
+}
+
+TEST(Planning, PairedSamplerIsTheOneDrawingSamples) {
+  const PlanningProblem problem = loadProblem(sourceConfig("problems/forest.yaml"));
+  const PlanResult paired = planWith("rrtstar_uniform", problem);
+  EXPECT_TRUE(paired.solved);
+  EXPECT_EQ(paired.sampler_id, "uniform");
+  EXPECT_GT(paired.sampler_samples, 0u);
+  const PlanResult unpaired = planWith("rrtstar", problem);
+  EXPECT_TRUE(unpaired.sampler_id.empty());
+  EXPECT_EQ(unpaired.sampler_samples, 0u);
+}
+
+TEST(Planning, TimeLimitTerminationKeepsImprovingUntilTheLimit) {
+  const PlanningProblem problem = loadProblem(sourceConfig("problems/forest.yaml"));
+  const PlanResult anytime = planWith("rrtstar_anytime", problem, 0.3);
+  EXPECT_TRUE(anytime.solved);
+  EXPECT_GE(anytime.time_s, 0.29);  // a lower bound only: a busy machine makes it longer, never shorter
+}
