@@ -4,7 +4,9 @@ configure_file(include/mavplan/version.hpp.in ${PROJECT_BINARY_DIR}/include/mavp
 add_library(mavplan_framework SHARED
   src/config.cpp
   src/drone.cpp
+  src/bspline.cpp
   src/geometry.cpp
+  src/path_processing.cpp
   src/ompl_collision.cpp
   src/params.cpp
   src/planning.cpp

@@ -1,1 +1,3 @@
 add_subdirectory(ompl_geometric)
+add_subdirectory(trajectory_aware_rrtstar)
+add_subdirectory(astar)

@@ -14,7 +14,8 @@ function(mavplan_test name)
     MAVPLAN_TEST_DATA_DIR="${MAVPLAN_TEST_DATA_DIR}"
     MAVPLAN_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins"
     MAVPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # PRE_TEST: discover when ctest runs, so sanitizer options set for ctest apply to discovery too.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
 add_subdirectory(plugins)
@@ -33,3 +34,5 @@ mavplan_test(test_drone test_drone.cpp)
 mavplan_test(test_cli test_cli.cpp)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_cli mavplan)
+mavplan_test(test_ellipsoid_sampler test_ellipsoid_sampler.cpp)
+add_dependencies(test_ellipsoid_sampler mavplan_ellipsoid_sampler mavplan_ompl_planners)

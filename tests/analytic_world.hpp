@@ -64,8 +64,10 @@ class AnalyticWorld {
 
   double clearance(const Vec3& p, const RobotBody& body) const {
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < boxes_.size(); ++i) best = std::min(best, distanceTo({Kind::Box, i}, p, body));
-    for (std::size_t i = 0; i < spheres_.size(); ++i) best = std::min(best, distanceTo({Kind::Sphere, i}, p, body));
+    for (std::size_t i = 0; i < boxes_.size(); ++i)
+      best = std::min(best, distanceTo({Kind::Box, i}, p, body));
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+      best = std::min(best, distanceTo({Kind::Sphere, i}, p, body));
     for (std::size_t i = 0; i < cylinders_.size(); ++i)
       best = std::min(best, distanceTo({Kind::Cylinder, i}, p, body));
     return best;
@@ -131,7 +133,8 @@ class AnalyticWorld {
       // Obstacles farther than `margin` from the whole segment cannot be the closest one when
       // the closest is nearer than `margin`; skipping them keeps big voxel worlds quick.
       const double margin = body.boundingRadius() + 1.0;
-      const std::vector<Ref> near = candidates(a.cwiseMin(b).array() - margin, a.cwiseMax(b).array() + margin);
+      const std::vector<Ref> near =
+          candidates(a.cwiseMin(b).array() - margin, a.cwiseMax(b).array() + margin);
       for (std::size_t k = 0; k <= n; ++k) {
         const Vec3 p = a + (b - a) * (static_cast<double>(k) / n);
         double c = std::numeric_limits<double>::infinity();
@@ -195,7 +198,8 @@ class AnalyticWorld {
       const octomap::OcTreeKey key = it.getKey();
       const unsigned depth = it.getDepth();
       // Double-precision centres (getCoordinate() is float).
-      addBox(Vec3(tree.keyToCoord(key[0], depth), tree.keyToCoord(key[1], depth), tree.keyToCoord(key[2], depth)),
+      addBox(Vec3(tree.keyToCoord(key[0], depth), tree.keyToCoord(key[1], depth),
+                  tree.keyToCoord(key[2], depth)),
              Vec3::Constant(it.getSize()));
     }
   }
@@ -268,7 +272,8 @@ class AnalyticWorld {
     return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
   }
 
-  static double pointRect(const Eigen::Vector2d& p, const Eigen::Vector2d& center, const Eigen::Vector2d& half) {
+  static double pointRect(const Eigen::Vector2d& p, const Eigen::Vector2d& center,
+                          const Eigen::Vector2d& half) {
     const Eigen::Vector2d q = (p - center).cwiseAbs() - half;
     return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
   }
@@ -293,7 +298,8 @@ class AnalyticWorld {
       case Kind::Box: {
         const Box& b = boxes_[r.index];
         // Sphere body: point-to-box minus radius. Box body: point to the Minkowski sum.
-        return sphere_body ? pointBox(p, b.center, b.half) - body.radius_m : pointBox(p, b.center, b.half + hb);
+        return sphere_body ? pointBox(p, b.center, b.half) - body.radius_m
+                           : pointBox(p, b.center, b.half + hb);
       }
       case Kind::Sphere: {
         const Sphere& s = spheres_[r.index];
@@ -328,7 +334,9 @@ class AnalyticWorld {
     return out;
   }
 
-  static Vec3 vec3(const YAML::Node& n) { return Vec3(n[0].as<double>(), n[1].as<double>(), n[2].as<double>()); }
+  static Vec3 vec3(const YAML::Node& n) {
+    return Vec3(n[0].as<double>(), n[1].as<double>(), n[2].as<double>());
+  }
 
   std::vector<Box> boxes_;
   std::vector<Sphere> spheres_;

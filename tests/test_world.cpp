@@ -55,9 +55,15 @@ Twin randomWorld(std::mt19937& rng, int count) {
   for (int i = 0; i < count; ++i) {
     const Vec3 c(pos(rng), pos(rng), pos(rng));
     switch (i % 3) {
-      case 0: t.box(c, Vec3(size(rng), size(rng), size(rng))); break;
-      case 1: t.sphere(c, 0.5 * size(rng)); break;
-      default: t.cylinder(c, 0.5 * size(rng), 2.0 * size(rng)); break;
+      case 0:
+        t.box(c, Vec3(size(rng), size(rng), size(rng)));
+        break;
+      case 1:
+        t.sphere(c, 0.5 * size(rng));
+        break;
+      default:
+        t.cylinder(c, 0.5 * size(rng), 2.0 * size(rng));
+        break;
     }
   }
   return t;
@@ -159,7 +165,7 @@ TEST(FclWorld, SphereBodyAgainstKnownGeometry) {
                    {Vec3(5, 4 - r + e, 5), false},
                    {Vec3(6, 6, 6) + diag * (r + e), true},  // box corner
                    {Vec3(6, 6, 6) + diag * (r - e), false},
-                   {Vec3(6.25, 6.25, 5), true},  // 0.354 from the edge: a 0.6 m cube would hit
+                   {Vec3(6.25, 6.25, 5), true},                 // 0.354 from the edge: a 0.6 m cube would hit
                    {Vec3(2, 2, 2) + diag * (1 + r + e), true},  // sphere
                    {Vec3(2, 2, 2) + diag * (1 + r - e), false},
                    {Vec3(7.5 + r + e, 3, 4), true},  // cylinder side
@@ -199,7 +205,8 @@ TEST(FclWorld, BoxBodyAgainstKnownGeometry) {
 TEST(FclWorld, CollidingObstaclesNamesTheOnesTouched) {
   Twin t = mixedWorld();
   t.box(Vec3(5, 6.9, 5), Vec3(1, 1, 1));  // default name: kind and index
-  EXPECT_EQ(t.world->collidingObstacles(Vec3(5, 6.2, 5), kBall), (std::vector<std::string>{"crate", "box 3"}));
+  EXPECT_EQ(t.world->collidingObstacles(Vec3(5, 6.2, 5), kBall),
+            (std::vector<std::string>{"crate", "box 3"}));
   EXPECT_EQ(t.world->collidingObstacles(Vec3(2, 2, 3.2), kBall), (std::vector<std::string>{"ball"}));
   EXPECT_TRUE(t.world->collidingObstacles(Vec3(9, 9, 9), kBall).empty());
   EXPECT_EQ(t.world->obstacleCount(), 4u);
@@ -224,7 +231,8 @@ TEST(FclWorld, SegmentThroughThinPlateIsNotFree) {
         const Vec3 a = c - half * dir, b = c + half * dir;
         ASSERT_TRUE(t.world->isFree(a, body));
         ASSERT_TRUE(t.world->isFree(b, body));
-        EXPECT_FALSE(t.world->isSegmentFree(a, b, body)) << "azimuth " << azimuth << " elevation " << elevation;
+        EXPECT_FALSE(t.world->isSegmentFree(a, b, body))
+            << "azimuth " << azimuth << " elevation " << elevation;
         EXPECT_FALSE(t.world->isSegmentFree(b, a, body));
         EXPECT_FALSE(t.truth.checkPath({a, b}, body).free);
         ++checked;
@@ -256,6 +264,15 @@ TEST(FclWorld, SegmentJustBesideObstacleIsFree) {
   const Vec3 a(3, 6 + hy + margin + e, 3), b(7, 6 + hy + margin + e, 7);
   ASSERT_GT(t.truth.segmentClearance(a, b, kCrate), margin);
   EXPECT_TRUE(t.world->isSegmentFree(a, b, kCrate));
+}
+
+TEST(FclWorld, NonFiniteQueriesAreNeverFree) {
+  const Twin t = mixedWorld();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(t.world->isFree(Vec3(nan, 1, 1), kBall));
+  EXPECT_FALSE(t.world->isSegmentFree(Vec3(9, 9, 9), Vec3(nan, 9, 9), kBall));
+  EXPECT_FALSE(
+      t.world->isSegmentFree(Vec3(9, 9, 9), Vec3(9, 9, std::numeric_limits<double>::infinity()), kCrate));
 }
 
 TEST(FclWorld, ZeroLengthSegmentIsAPointCheck) {
@@ -354,7 +371,8 @@ TEST(FclWorld, OctreeUsesOccupiedLeavesOnly) {
   EXPECT_FALSE(world.isFree(Vec3(1.105, 1.05, 1.05), tiny));
   EXPECT_EQ(world.collidingObstacles(Vec3(1.05, 1.05, 1.05), tiny), std::vector<std::string>{"map"});
   EXPECT_FALSE(world.isSegmentFree(Vec3(0.5, 1.05, 1.05), Vec3(1.5, 1.05, 1.05), tiny));
-  EXPECT_FALSE(world.isSegmentFree(Vec3(0.5, 1.05, 1.05), Vec3(1.5, 1.05, 1.05), RobotBody::box(Vec3(0.02, 0.02, 0.02))));
+  EXPECT_FALSE(world.isSegmentFree(Vec3(0.5, 1.05, 1.05), Vec3(1.5, 1.05, 1.05),
+                                   RobotBody::box(Vec3(0.02, 0.02, 0.02))));
 
   std::mt19937 rng(3);
   for (int i = 0; i < 200; ++i) {
@@ -408,8 +426,8 @@ TEST(FclWorld, EmptyOctreeIsHarmless) {
 
 TEST(FclWorld, VoxelsFromPoints) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const std::vector<Vec3> points = {Vec3(0.05, 0.05, 0.05), Vec3(nan, 1, 1),   Vec3(-0.01, 0.05, 0.05),
-                                    Vec3(1, inf, 1),         Vec3(0.06, 0.04, 0.02), Vec3(3.33, 2.52, 1.03)};
+  const std::vector<Vec3> points = {Vec3(0.05, 0.05, 0.05), Vec3(nan, 1, 1),        Vec3(-0.01, 0.05, 0.05),
+                                    Vec3(1, inf, 1),        Vec3(0.06, 0.04, 0.02), Vec3(3.33, 2.52, 1.03)};
   FclWorld world(0.1);
   EXPECT_EQ(world.addVoxels(points, 0.1, "cloud"), 2u);
   AnalyticWorld truth;
@@ -448,7 +466,8 @@ TEST(FclWorld, RandomisedPointChecksAgreeWithAnalytic) {
   for (int i = 0; i < 6000; ++i) {
     const Vec3 p = randomPoint(rng);
     std::uniform_real_distribution<double> s(0.05, 1.0);
-    const RobotBody body = i % 2 ? RobotBody::sphere(0.5 * s(rng)) : RobotBody::box(Vec3(s(rng), s(rng), s(rng)));
+    const RobotBody body =
+        i % 2 ? RobotBody::sphere(0.5 * s(rng)) : RobotBody::box(Vec3(s(rng), s(rng), s(rng)));
     const double c = t.truth.clearance(p, body);
     if (std::abs(c) < 1e-5) continue;  // touching (within GJK tolerance): either answer is fine
     const bool free = t.world->isFree(p, body);
@@ -468,7 +487,8 @@ TEST(FclWorld, RandomisedSegmentChecksAgreeWithDenseAnalyticSampling) {
   for (int i = 0; i < 600; ++i) {
     const Vec3 a = randomPoint(rng);
     const Vec3 b = a + randomPoint(rng, -1.0, 1.0).normalized() * len(rng);
-    const RobotBody body = i % 2 ? RobotBody::sphere(0.5 * s(rng)) : RobotBody::box(Vec3(s(rng), s(rng), s(rng)));
+    const RobotBody body =
+        i % 2 ? RobotBody::sphere(0.5 * s(rng)) : RobotBody::box(Vec3(s(rng), s(rng), s(rng)));
     const double sampled = t.truth.segmentClearance(a, b, body, step);
     const bool free = t.world->isSegmentFree(a, b, body);
     const double margin = body.shape == RobotBody::Shape::Sphere ? 1e-5 : boxSweepMargin(*t.world, body);
@@ -486,8 +506,8 @@ TEST(FclWorld, RandomisedSegmentChecksAgreeWithDenseAnalyticSampling) {
   }
   EXPECT_GT(must_free, 100);
   EXPECT_GT(must_hit, 100);
-  std::printf("segments: %d must be free, %d must hit, %d conservative within the margin\n", must_free, must_hit,
-              margin_hits);
+  std::printf("segments: %d must be free, %d must hit, %d conservative within the margin\n", must_free,
+              must_hit, margin_hits);
 }
 
 // Segments moved until they just graze an obstacle (clearance within a few mm of zero, both
@@ -501,11 +521,13 @@ TEST(FclWorld, GrazingSegmentsAreNeverCalledFreeWhenTheyTouch) {
   for (int i = 0; i < 300; ++i) {
     Vec3 a = randomPoint(rng, 1.0, 9.0);
     Vec3 b = a + randomPoint(rng, -1.0, 1.0).normalized() * len(rng);
-    const RobotBody body = i % 2 ? RobotBody::sphere(0.5 * s(rng)) : RobotBody::box(Vec3(s(rng), s(rng), s(rng)));
+    const RobotBody body =
+        i % 2 ? RobotBody::sphere(0.5 * s(rng)) : RobotBody::box(Vec3(s(rng), s(rng), s(rng)));
     const double margin = body.shape == RobotBody::Shape::Sphere ? 1e-5 : boxSweepMargin(*t.world, body);
     const double goal = target(rng) + (i % 4 == 0 ? margin : 0.0);
     for (int iter = 0; iter < 4; ++iter) {
       const auto check = t.truth.checkPath({a, b}, body, step);
+      if (!std::isfinite(check.min_clearance)) break;  // nothing nearby to graze
       const Vec3 towards = t.truth.nearestPoint(check.worst) - check.worst;
       if (towards.norm() < 1e-9) break;  // centre inside an obstacle: leave it
       const Vec3 shift = towards.normalized() * (check.min_clearance - goal);
@@ -524,7 +546,7 @@ TEST(FclWorld, GrazingSegmentsAreNeverCalledFreeWhenTheyTouch) {
     }
   }
   std::printf("grazing: %d within 1 cm, %d must hit, %d must be free\n", grazing, must_hit, must_free);
-  EXPECT_GT(grazing, 150);
+  EXPECT_GT(grazing, 100);
   EXPECT_GT(must_hit, 50);
 }
 

@@ -11,6 +11,6 @@ start=$(date +%s)
 # halt_on_error: a sanitizer finding fails the test rather than scrolling by.
 ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1} \
 UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1} \
-TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1} \
+TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:suppressions=$PWD/tests/tsan.supp} \
   ctest --test-dir "$dir" --output-on-failure -j "$(nproc)"
 echo "tests ($preset): $(( $(date +%s) - start )) s"

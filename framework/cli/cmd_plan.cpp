@@ -34,9 +34,14 @@ void printHuman(const PlanResult& r, const PlanningProblem& problem) {
   std::cout << "\n";
   std::cout << "result   " << (r.solved ? "solved" : "NOT solved") << " (" << r.status << ") in " << r.time_s * 1e3
             << " ms\n";
+  if (!r.message.empty()) std::cout << "reason   " << r.message << "\n";
   if (!r.waypoints.empty())
     std::cout << "path     " << r.waypoints.size() << " waypoints, " << r.length_m << " m"
               << (r.exact ? "" : " (approximate: does not reach the goal)") << "\n";
+  if (!r.smoothed_waypoints.empty())
+    std::cout << "smoothed " << r.metrics.smoothing << ": " << r.metrics.smoothed_length_m << " m, min clearance "
+              << r.metrics.min_clearance_m << " m, path cost " << r.metrics.path_cost << ", deviation mean "
+              << r.metrics.mean_deviation_m << " m / max " << r.metrics.max_deviation_m << " m\n";
   std::cout << "seed     " << r.seed << "\n";
 }
 

@@ -37,15 +37,25 @@ std::string pluginsJson(const std::vector<PluginDescription>& plugins) {
 std::string planResultJson(const PlanResult& r, const PlanningProblem& problem) {
   json waypoints = json::array();
   for (const auto& w : r.waypoints) waypoints.push_back(point(w));
+  json smoothed = json::array();
+  for (const auto& w : r.smoothed_waypoints) smoothed.push_back(point(w));
   json out = {{"problem", problem.source},
               {"planner", r.planner_id},
               {"type", r.planner_type},
               {"solved", r.solved},
               {"exact", r.exact},
               {"status", r.status},
+              {"message", r.message},
               {"time_s", r.time_s},
               {"length_m", r.length_m},
               {"waypoints", waypoints},
+              {"smoothing", r.metrics.smoothing},
+              {"smoothed_length_m", r.metrics.smoothed_length_m},
+              {"min_clearance_m", r.metrics.min_clearance_m},
+              {"path_cost", r.metrics.path_cost},
+              {"mean_deviation_m", r.metrics.mean_deviation_m},
+              {"max_deviation_m", r.metrics.max_deviation_m},
+              {"smoothed_waypoints", smoothed},
               {"seed", r.seed},
               {"sampler", r.sampler_id.empty() ? json(nullptr) : json(r.sampler_id)},
               {"sampler_samples", r.sampler_samples},

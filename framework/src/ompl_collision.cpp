@@ -21,8 +21,8 @@ void fromVec3(const Vec3& p, ob::State* state) {
   v[2] = p.z();
 }
 
-ObstacleValidityChecker::ObstacleValidityChecker(const ob::SpaceInformationPtr& si, ObstacleQueryPtr obstacles,
-                                                 const RobotBody& body)
+ObstacleValidityChecker::ObstacleValidityChecker(const ob::SpaceInformationPtr& si,
+                                                 ObstacleQueryPtr obstacles, const RobotBody& body)
     : ob::StateValidityChecker(si), obstacles_(std::move(obstacles)), body_(body) {
   if (!obstacles_) throw std::invalid_argument("ObstacleValidityChecker: null obstacles");
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
@@ -68,7 +68,8 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   while ((hi - lo) * length > tolerance) {
     const double mid = 0.5 * (lo + hi);
     fromVec3(a + mid * d, probe);
-    const bool free = si_->satisfiesBounds(probe) && obstacles_->isSegmentFree(a + lo * d, a + mid * d, body_);
+    const bool free =
+        si_->satisfiesBounds(probe) && obstacles_->isSegmentFree(a + lo * d, a + mid * d, body_);
     (free ? lo : hi) = mid;
   }
   si_->freeState(probe);

@@ -2,6 +2,8 @@
 
 #include <mavplan/config.hpp>
 #include <mavplan/ompl_collision.hpp>
+#include <mavplan/path_processing.hpp>
+#include <mavplan/planner_report.hpp>
 
 #include <ompl/base/Planner.h>
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -68,6 +70,8 @@ PlanResult plan(const PlannerRegistry& registry, const PlanningProblem& problem,
   context.obstacles = problem.world.obstacles;
   context.robot = problem.robot;
   context.bounds = problem.world.bounds;
+  context.start = problem.start;
+  context.goal = problem.goal;
   context.target_trajectory =
       problem.target_trajectory.empty() ? Path3{problem.start, problem.goal} : problem.target_trajectory;
 
@@ -99,10 +103,17 @@ PlanResult plan(const PlannerRegistry& registry, const PlanningProblem& problem,
   result.status = status.asString();
   result.exact = status == ompl::base::PlannerStatus::EXACT_SOLUTION;
   result.solved = result.exact;
+  if (auto* report = dynamic_cast<const PlannerReport*>(&planner); report && !result.solved)
+    result.message = report->failureReason();
   if (pdef->hasSolution()) {
     auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
     for (const ompl::base::State* s : path->getStates()) result.waypoints.push_back(toVec3(s));
     result.length_m = pathLength(result.waypoints);
+    const SmoothingResult smoothed =
+        smoothPath(result.waypoints, instance.smoothing, *problem.world.obstacles, problem.robot, si);
+    result.metrics = computeMetrics(result.waypoints, smoothed, context.target_trajectory, *problem.world.obstacles,
+                                    problem.robot, 0.5 * problem.world.obstacles->resolution_m());
+    result.smoothed_waypoints = smoothed.path;
   }
   if (configured.sampler_usage.samples) result.sampler_samples = *configured.sampler_usage.samples;
   return result;

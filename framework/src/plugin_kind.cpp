@@ -13,3 +13,13 @@ const char* toString(PluginKind kind) {
 }
 
 }  // namespace mavplan
+
+#include <mavplan/planner_report.hpp>
+
+namespace mavplan {
+
+// Key function: anchors PlannerReport's type information in the framework library, so a
+// dynamic_cast across the plugin boundary finds one shared type.
+PlannerReport::~PlannerReport() = default;
+
+}  // namespace mavplan

@@ -74,7 +74,10 @@ std::string applyOmplParams(ompl::base::Planner& planner, const std::map<std::st
       if (value == "true") value = "1";
       if (value == "false") value = "0";
     }
-    if (auto err = checkRangeSuggestion(suggestion, value); !err.empty()) return key + ": " + err;
+    // A range suggestion is OMPL's declared range, but some planners' own defaults lie outside
+    // it (SPARStwo's max_failures): writing the default explicitly must stay possible.
+    const bool is_default = value == param.getValue();
+    if (auto err = checkRangeSuggestion(suggestion, value); !err.empty() && !is_default) return key + ": " + err;
     if (!param.setValue(value)) return key + ": OMPL rejected value '" + raw + "'";
   }
   return "";
@@ -149,7 +152,7 @@ PlannerRegistry PlannerRegistry::fromNode(const ConfigNode& root, std::shared_pt
   const ConfigNode planners = root.required("planners");
   const auto validation_si = makeProbeSpace();
   for (const auto& [id, node] : planners.items()) {
-    node.allowOnly({"type", "sampler", "params", "termination", "description"});
+    node.allowOnly({"type", "sampler", "params", "termination", "smooth", "description"});
     PlannerInstance inst;
     inst.id = id;
     const ConfigNode type_node = node.required("type");
@@ -170,6 +173,10 @@ PlannerRegistry PlannerRegistry::fromNode(const ConfigNode& root, std::shared_pt
       inst.termination = termination->asChoice({"first_solution", "time_limit"}) == "first_solution"
                              ? Termination::FirstSolution
                              : Termination::TimeLimit;
+    if (auto smooth = node.optional("smooth")) {
+      const std::string method = smooth->asChoice({"bspline", "shortcut", "none"});
+      inst.smoothing = method == "bspline" ? Smoothing::BSpline : method == "shortcut" ? Smoothing::Shortcut : Smoothing::None;
+    }
     if (auto params = node.optional("params")) {
       // Validate each value on a real instance, so errors point at the exact line.
       PlanningContext context;

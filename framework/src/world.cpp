@@ -27,11 +27,16 @@ enum class Kind { Box, Sphere, Cylinder, Octree, Voxels };
 
 const char* kindName(Kind kind) {
   switch (kind) {
-    case Kind::Box: return "box";
-    case Kind::Sphere: return "sphere";
-    case Kind::Cylinder: return "cylinder";
-    case Kind::Octree: return "octree";
-    case Kind::Voxels: return "voxels";
+    case Kind::Box:
+      return "box";
+    case Kind::Sphere:
+      return "sphere";
+    case Kind::Cylinder:
+      return "cylinder";
+    case Kind::Octree:
+      return "octree";
+    case Kind::Voxels:
+      return "voxels";
   }
   return "obstacle";
 }
@@ -43,11 +48,11 @@ struct Obstacle {
   std::string name;
   std::size_t index = 0;
   Vec3 center = Vec3::Zero();
-  Vec3 half_size = Vec3::Zero();  // Box
-  double radius = 0.0;            // Sphere, Cylinder
-  double half_height = 0.0;       // Cylinder
-  std::shared_ptr<const octomap::OcTree> tree;     // Octree, Voxels
-  std::unique_ptr<fcl::CollisionObjectd> object;   // null for an empty octree
+  Vec3 half_size = Vec3::Zero();                  // Box
+  double radius = 0.0;                            // Sphere, Cylinder
+  double half_height = 0.0;                       // Cylinder
+  std::shared_ptr<const octomap::OcTree> tree;    // Octree, Voxels
+  std::unique_ptr<fcl::CollisionObjectd> object;  // null for an empty octree
 };
 
 fcl::Transform3d translation(const Vec3& p) {
@@ -169,7 +174,8 @@ octomap::OcTreeKey clampedKey(const octomap::OcTree& tree, const Vec3& p) {
 
 // Occupied voxel centres of `tree` within `radius` of `center`. Pruned leaves are expanded into
 // their voxels so the answer does not depend on how the tree happened to be compressed.
-void octreeVoxelsWithin(const octomap::OcTree& tree, const Vec3& center, double radius, std::vector<Vec3>& out) {
+void octreeVoxelsWithin(const octomap::OcTree& tree, const Vec3& center, double radius,
+                        std::vector<Vec3>& out) {
   const double res = tree.getResolution();
   const Vec3 lo = center.array() - radius;
   const Vec3 hi = center.array() + radius;
@@ -280,7 +286,8 @@ FclWorld::FclWorld(double resolution_m) : impl_(std::make_unique<Impl>()) {
 FclWorld::~FclWorld() = default;
 
 void FclWorld::addBox(const Vec3& center, const Vec3& size_m, const std::string& name) {
-  if (!(size_m.array() > 0.0).all()) throw std::invalid_argument("FclWorld::addBox: sizes must be > 0");
+  if (!center.allFinite() || !(size_m.array() > 0.0).all() || !size_m.allFinite())
+    throw std::invalid_argument("FclWorld::addBox: needs a finite centre and sizes > 0");
   Obstacle& o = impl_->add(Kind::Box, name);
   o.center = center;
   o.half_size = 0.5 * size_m;
@@ -288,7 +295,8 @@ void FclWorld::addBox(const Vec3& center, const Vec3& size_m, const std::string&
 }
 
 void FclWorld::addSphere(const Vec3& center, double radius_m, const std::string& name) {
-  if (!(radius_m > 0.0)) throw std::invalid_argument("FclWorld::addSphere: radius must be > 0");
+  if (!center.allFinite() || !(radius_m > 0.0) || !std::isfinite(radius_m))
+    throw std::invalid_argument("FclWorld::addSphere: needs a finite centre and a radius > 0");
   Obstacle& o = impl_->add(Kind::Sphere, name);
   o.center = center;
   o.radius = radius_m;
@@ -297,8 +305,8 @@ void FclWorld::addSphere(const Vec3& center, double radius_m, const std::string&
 }
 
 void FclWorld::addCylinder(const Vec3& center, double radius_m, double height_m, const std::string& name) {
-  if (!(radius_m > 0.0) || !(height_m > 0.0))
-    throw std::invalid_argument("FclWorld::addCylinder: radius and height must be > 0");
+  if (!center.allFinite() || !(radius_m > 0.0) || !(height_m > 0.0) || !std::isfinite(radius_m + height_m))
+    throw std::invalid_argument("FclWorld::addCylinder: needs a finite centre, radius and height > 0");
   Obstacle& o = impl_->add(Kind::Cylinder, name);
   o.center = center;
   o.radius = radius_m;
@@ -320,7 +328,8 @@ void FclWorld::addOctree(std::shared_ptr<const octomap::OcTree> tree, const std:
   }
 }
 
-std::size_t FclWorld::addVoxels(const std::vector<Vec3>& points, double voxel_size_m, const std::string& name) {
+std::size_t FclWorld::addVoxels(const std::vector<Vec3>& points, double voxel_size_m,
+                                const std::string& name) {
   if (!(voxel_size_m > 0.0) || !std::isfinite(voxel_size_m))
     throw std::invalid_argument("FclWorld::addVoxels: voxel size must be > 0");
   auto tree = std::make_shared<octomap::OcTree>(voxel_size_m);
@@ -354,7 +363,8 @@ std::vector<std::string> FclWorld::collidingObstacles(const Vec3& position, cons
   std::vector<const Obstacle*> hits;
   auto query = makeBodyObject(position, body);
   impl_->collides(*query, &hits);
-  std::sort(hits.begin(), hits.end(), [](const Obstacle* x, const Obstacle* y) { return x->index < y->index; });
+  std::sort(hits.begin(), hits.end(),
+            [](const Obstacle* x, const Obstacle* y) { return x->index < y->index; });
   hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
   std::vector<std::string> names;
   for (const Obstacle* o : hits) names.push_back(o->name);
@@ -362,11 +372,13 @@ std::vector<std::string> FclWorld::collidingObstacles(const Vec3& position, cons
 }
 
 bool FclWorld::isFree(const Vec3& position, const RobotBody& body) const {
+  if (!position.allFinite()) return false;  // FCL's answer for NaN is arbitrary; never call it free
   auto query = makeBodyObject(position, body);
   return !impl_->collides(*query);
 }
 
 bool FclWorld::isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const {
+  if (!a.allFinite() || !b.allFinite()) return false;
   const double length = (b - a).norm();
   if (length < 1e-12) return isFree(a, body);
   if (body.shape == RobotBody::Shape::Sphere) {
@@ -418,7 +430,8 @@ std::vector<Vec3> FclWorld::obstaclesWithin(const Vec3& center, double radius_m)
   std::vector<const Obstacle*> hits;
   auto ball = makeBodyObject(center, RobotBody::sphere(radius_m));
   impl_->collides(*ball, &hits);
-  std::sort(hits.begin(), hits.end(), [](const Obstacle* x, const Obstacle* y) { return x->index < y->index; });
+  std::sort(hits.begin(), hits.end(),
+            [](const Obstacle* x, const Obstacle* y) { return x->index < y->index; });
   hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
   for (const Obstacle* o : hits) {
     if (o->tree) {

@@ -6,6 +6,8 @@
 #include <octomap/OcTree.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace mavplan {
@@ -16,6 +18,12 @@ namespace {
 
 constexpr double kDefaultResolution = 0.1;
 constexpr double kDefaultRobotRadius = 0.3;
+
+std::string number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
 
 double positive(const ConfigNode& node) {
   const double v = node.asDouble();
@@ -54,13 +62,16 @@ Aabb loadBounds(const ConfigNode& node) {
   for (int i = 0; i < 3; ++i) {
     if (!(box.min[i] < box.max[i]))
       node.fail(std::string("min must be < max on every axis; on ") + axes[i] + ": min " +
-                std::to_string(box.min[i]) + ", max " + std::to_string(box.max[i]));
+                number(box.min[i]) + ", max " + number(box.max[i]));
   }
   return box;
 }
 
 void addObstacle(FclWorld& world, const ConfigNode& node) {
   if (!node.isMap()) node.fail("expected a map such as {type: box, center: [x, y, z], size: [sx, sy, sz]}");
+  // Without `type`, check keys against every type's first, so a misspelt `type` reads as the
+  // typo it is rather than as a missing key.
+  if (!node.has("type")) node.allowOnly({"type", "center", "size", "radius", "height"});
   const std::string type = node.required("type").asChoice({"box", "sphere", "cylinder"});
   const std::string name = obstacleName(node, type);
   if (type == "box") {
@@ -79,21 +90,26 @@ void addObstacle(FclWorld& world, const ConfigNode& node) {
 std::shared_ptr<const octomap::OcTree> readOctree(const ConfigNode& node) {
   const std::string path = existingFile(node);
   const std::string ext = fs::path(path).extension().string();
+  if (ext != ".bt" && ext != ".ot")
+    node.fail("unsupported OctoMap file '" + path + "'; accepted extensions: .bt, .ot");
+  // Read from a stream we own: OctoMap accepts a truncated file (it stops at end of file and
+  // reports success), but the stream's fail bit shows that it ran out of data.
+  std::ifstream in(path, std::ios::binary);
+  if (!in) node.fail("cannot open OctoMap file " + path);
   if (ext == ".bt") {
     auto tree = std::make_shared<octomap::OcTree>(kDefaultResolution);  // the file sets the resolution
-    if (!tree->readBinary(path)) node.fail("cannot read OctoMap binary file " + path + " (corrupt or not a .bt)");
+    if (!tree->readBinary(in) || in.fail())
+      node.fail("cannot read OctoMap binary file " + path + " (corrupt, truncated or not a .bt)");
     return tree;
   }
-  if (ext == ".ot") {
-    std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(path));
-    if (!tree) node.fail("cannot read OctoMap file " + path + " (corrupt or not a .ot)");
-    if (auto* occupancy = dynamic_cast<octomap::OcTree*>(tree.get())) {
-      tree.release();
-      return std::shared_ptr<const octomap::OcTree>(occupancy);
-    }
-    node.fail("OctoMap file " + path + " holds a " + tree->getTreeType() + ", expected an OcTree");
+  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
+  if (!tree || in.fail())
+    node.fail("cannot read OctoMap file " + path + " (corrupt, truncated or not a .ot)");
+  if (auto* occupancy = dynamic_cast<octomap::OcTree*>(tree.get())) {
+    tree.release();
+    return std::shared_ptr<const octomap::OcTree>(occupancy);
   }
-  node.fail("unsupported OctoMap file '" + path + "'; accepted extensions: .bt, .ot");
+  node.fail("OctoMap file " + path + " holds a " + tree->getTreeType() + ", expected an OcTree");
 }
 
 void addPointCloud(FclWorld& world, const ConfigNode& node, double default_resolution) {
@@ -109,14 +125,16 @@ void addPointCloud(FclWorld& world, const ConfigNode& node, double default_resol
     file.fail(e.what());
   }
   try {
-    world.addVoxels(points, voxel, "point cloud " + fs::path(path).filename().string());  // NaN points skipped
+    // Non-finite points (PCL's NaN placeholders in organised clouds) are skipped.
+    world.addVoxels(points, voxel, "point cloud " + fs::path(path).filename().string());
   } catch (const std::exception& e) {
     file.fail(e.what());
   }
 }
 
 LoadedWorld loadWorldMap(const ConfigNode& node) {
-  if (!node.isMap()) node.fail("expected a world file path or a map with bounds, obstacles, octomap, point_cloud");
+  if (!node.isMap())
+    node.fail("expected a world file path or a map with bounds, obstacles, octomap, point_cloud");
   node.allowOnly({"bounds", "resolution_m", "obstacles", "octomap", "point_cloud"});
   LoadedWorld out;
   out.source = node.file();

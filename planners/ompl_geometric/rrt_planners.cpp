@@ -1,4 +1,8 @@
 // The RRT family.
+//
+// Not offered: LazyLBTRRT. In OMPL 1.5.2 it aborts the whole process, intermittently, on an
+// assertion in LPAstarOnGraph::removeEdge (`v != source_->getId()`; Debian's libompl keeps
+// assertions) in worlds with obstacles: 2 to 6 of 15 one-second runs per stock problem.
 #include "ompl_planner.hpp"
 
 #include <ompl/geometric/planners/rlrt/BiRLRT.h>
@@ -6,7 +10,6 @@
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/LBTRRT.h>
-#include <ompl/geometric/planners/rrt/LazyLBTRRT.h>
 #include <ompl/geometric/planners/rrt/LazyRRT.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -112,9 +115,6 @@ void addRrtPlanners(std::vector<PluginClass>& classes) {
   classes.push_back(omplPlanner<og::LBTRRT>(
       "ompl::geometric::LBTRRT",
       "Lower-bound tree RRT, near-optimal within 1+epsilon (Salzman & Halperin 2014)"));
-  classes.push_back(omplPlanner<og::LazyLBTRRT>(
-      "ompl::geometric::LazyLBTRRT",
-      "LBT-RRT with lazy collision checking, near-optimal (Salzman & Halperin 2015)"));
   classes.push_back(omplPlanner<og::RLRT>(
       "ompl::geometric::RLRT",
       "Range-limited random tree, heuristic-free baseline; first solution only (Luna et al. 2020)"));

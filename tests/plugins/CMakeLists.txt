@@ -14,9 +14,10 @@
 set(MAVPLAN_TEST_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/test_plugins)
 
 # GCC gives some template statics of libstdc++ (e.g. the tag of std::make_shared) the binding
-# STB_GNU_UNIQUE, and glibc never unloads a library with such a symbol: dlclose() becomes a
-# no-op. The lifetime tests check that a library really is unloaded after its last object
-# goes, so the test plugins are built without unique symbols.
+# STB_GNU_UNIQUE. Once the dynamic linker binds such a symbol to a dlopen()ed library it marks the
+# library NODELETE, and dlclose() no longer unmaps it. Whether that happens depends on how the
+# symbol ends up referenced, so the test plugins, whose unloading the lifetime tests observe, are
+# built without unique symbols.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set(MAVPLAN_TEST_PLUGIN_OPTIONS -fno-gnu-unique)
 endif()

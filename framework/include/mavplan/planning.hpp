@@ -21,10 +21,14 @@ struct PlanResult {
   // `waypoints` holds that approximate path.
   bool solved = false;
   bool exact = false;
-  std::string status;  // OMPL's PlannerStatus text
+  std::string status;   // OMPL's PlannerStatus text
+  std::string message;  // the planner's own explanation of a failure (PlannerReport), if any
   double time_s = 0.0;  // wall time inside Planner::solve
   double length_m = 0.0;
   Path3 waypoints;
+  // After smoothing (see path_processing.hpp); empty when there is no path.
+  Path3 smoothed_waypoints;
+  PathMetrics metrics;
   std::uint64_t seed = 0;  // OMPL's process-wide seed in effect
   std::string sampler_id;
   std::uint64_t sampler_samples = 0;  // samples drawn from the configured sampler

@@ -9,7 +9,9 @@ namespace mavplan {
 struct PlanningContext {
   ObstacleQueryPtr obstacles;  // may be null when a plugin is only being described
   RobotBody robot;
-  Path3 target_trajectory;     // empty = straight line start -> goal
+  Vec3 start = Vec3::Zero();   // the query's start and goal (samplers shape their space by them)
+  Vec3 goal = Vec3::Zero();
+  Path3 target_trajectory;     // the path to stay close to; at least start -> goal
   Aabb bounds;
 };
 

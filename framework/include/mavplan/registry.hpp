@@ -8,10 +8,11 @@
 //     uniform: {type: mavplan::UniformSampler, params: {...}}
 //   planners:
 //     rrtstar: {type: ompl::geometric::RRTstar, sampler: uniform, params: {range: 1.0},
-//               termination: first_solution, description: "..."}
+//               termination: first_solution, smooth: bspline, description: "..."}
 //
 // Everything is validated when the file is loaded (types exist, parameter names, types and
 // ranges, sampler ids), so a typo fails before any planning starts, with file:line.
+#include <mavplan/path_processing.hpp>
 #include <mavplan/plugin_loader.hpp>
 
 #include <map>
@@ -43,6 +44,7 @@ struct PlannerInstance {
   std::string sampler_id;                    // empty: the space's default sampler
   std::map<std::string, std::string> params;  // OMPL ParamSet names -> values as text
   Termination termination = Termination::FirstSolution;
+  Smoothing smoothing = Smoothing::BSpline;  // `smooth:` bspline | shortcut | none
   PluginEntry entry;
 };
 

@@ -1,0 +1,465 @@
+#include "astar.hpp"
+
+#include <mavplan/ompl_collision.hpp>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/Exception.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <queue>
+#include <sstream>
+#include <tuple>
+#include <unordered_map>
+#include <vector>
+
+namespace mavplan {
+
+namespace ob = ompl::base;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr double kSqrt3 = 1.7320508075688772;
+// Up to this many lattice nodes the per-node data is one dense array (16 bytes a node: 64 MiB
+// at the limit, a 10 m cube at 0.1 m takes 16 MiB); above it, a hash map of the nodes touched.
+constexpr std::uint64_t kDenseNodeLimit = std::uint64_t{1} << 22;
+constexpr std::uint64_t kMaxNodes = std::uint64_t{1} << 50;  // keeps indices far from overflow
+
+using Cell = std::array<std::int64_t, 3>;
+
+Cell plus(const Cell& a, const Cell& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+Cell minus(const Cell& a, const Cell& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+
+// The 26 moves, ordered so that the opposite of move d is move 25 - d.
+struct Moves {
+  std::array<Cell, 26> offset;
+  std::array<double, 26> length;  // in cells: 1, sqrt 2 or sqrt 3
+  // The voxels of the move's bounding cube (2 for a straight move, 4 or 8 for a diagonal),
+  // endpoints included, as bits (x+1) + 3 (y+1) + 9 (z+1) of the 3x3x3 block around the
+  // source. All must be free: no corner cutting.
+  std::array<std::uint32_t, 26> cube;
+
+  Moves() {
+    int d = 0;
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x) {
+          if (x == 0 && y == 0 && z == 0) continue;
+          offset[d] = {x, y, z};
+          length[d] = std::sqrt(static_cast<double>(std::abs(x) + std::abs(y) + std::abs(z)));
+          std::uint32_t bits = 0;
+          for (int cz = std::min(0, z); cz <= std::max(0, z); ++cz)
+            for (int cy = std::min(0, y); cy <= std::max(0, y); ++cy)
+              for (int cx = std::min(0, x); cx <= std::max(0, x); ++cx)
+                bits |= 1u << ((cx + 1) + 3 * (cy + 1) + 9 * (cz + 1));
+          cube[d] = bits;
+          ++d;
+        }
+  }
+};
+
+const Moves& moves() {
+  static const Moves m;
+  return m;
+}
+
+// Voxel centres over the bounds, anchored at the min corner: centre_i = min + (i + 0.5) res.
+struct Lattice {
+  Vec3 origin = Vec3::Zero();
+  double res = 0.0;
+  Cell size{0, 0, 0};
+
+  Lattice(const Aabb& bounds, double resolution) : origin(bounds.min), res(resolution) {
+    for (int a = 0; a < 3; ++a) {
+      // Cells whose centre lies inside the bounds (the epsilon absorbs 10 / 0.1 = 99.999...).
+      const double cells = (bounds.max[a] - bounds.min[a]) / res;
+      size[a] = cells >= 0.5 - 1e-9 ? static_cast<std::int64_t>(std::floor(cells - 0.5 + 1e-9)) + 1 : 0;
+    }
+  }
+  double nodes() const { return static_cast<double>(size[0]) * size[1] * size[2]; }
+  bool contains(const Cell& c) const {
+    return c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] < size[0] && c[1] < size[1] && c[2] < size[2];
+  }
+  std::uint64_t index(const Cell& c) const {
+    return static_cast<std::uint64_t>(c[0] + size[0] * (c[1] + size[1] * c[2]));
+  }
+  Cell cell(std::uint64_t i) const {
+    const auto nx = static_cast<std::uint64_t>(size[0]), ny = static_cast<std::uint64_t>(size[1]);
+    return {static_cast<std::int64_t>(i % nx), static_cast<std::int64_t>((i / nx) % ny),
+            static_cast<std::int64_t>(i / (nx * ny))};
+  }
+  Vec3 centre(const Cell& c) const {
+    return origin + res * Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5);
+  }
+  // The voxel holding p, clamped into the lattice.
+  Cell cellOf(const Vec3& p) const {
+    Cell c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((p[a] - origin[a]) / res)), 0,
+                                      size[a] - 1);
+    return c;
+  }
+  // The exact 26-connected lattice distance without obstacles: admissible and consistent
+  // (it is a shortest-path metric of a supergraph), and tighter than the Euclidean distance.
+  double heuristic(const Cell& a, const Cell& b) const {
+    std::array<std::int64_t, 3> d{std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])};
+    std::sort(d.begin(), d.end(), std::greater<>());
+    return res * (kSqrt3 * d[2] + kSqrt2 * (d[1] - d[2]) + (d[0] - d[1]));
+  }
+};
+
+enum : std::uint8_t { kKnown = 1, kFree = 2, kClosed = 4, kEdgeValid = 8 };
+
+struct Node {
+  double g = kInf;
+  std::int8_t parent = -1;  // the move from the parent to this node
+  std::uint8_t flags = 0;   // freeness cache (kKnown, kFree) and search state
+};
+
+struct Entry {
+  double f, g;
+  std::uint64_t index;
+};
+
+// Min-heap on f; on equal f the deeper node (larger g) first, which in open space walks
+// straight to the goal instead of widening the whole f-plateau.
+struct Later {
+  bool operator()(const Entry& a, const Entry& b) const { return a.f > b.f || (a.f == b.f && a.g < b.g); }
+};
+
+enum class Outcome { Found, NoPath, ExpansionLimit, Timeout };
+
+class LatticeSearch {
+ public:
+  LatticeSearch(const Lattice& lattice, const ObstacleQuery& obstacles, const RobotBody& body,
+                std::atomic<std::uint64_t>& expansions, std::atomic<std::uint64_t>& edge_checks)
+      : lattice_(lattice), obstacles_(obstacles), body_(body), expansions_(expansions), edge_checks_(edge_checks) {
+    if (lattice.nodes() <= kDenseNodeLimit) dense_.resize(static_cast<std::size_t>(lattice.nodes()));
+  }
+
+  // The voxel for an exact endpoint: its own voxel, else the nearest of its 26 neighbours,
+  // that is free and joined to `p` by a free straight segment.
+  std::optional<Cell> snap(const Vec3& p) {
+    const Cell own = lattice_.cellOf(p);
+    std::vector<std::pair<double, Cell>> candidates;
+    for (const Cell& o : moves().offset)
+      if (const Cell c = plus(own, o); lattice_.contains(c))
+        candidates.emplace_back((lattice_.centre(c) - p).norm(), c);
+    std::sort(candidates.begin(), candidates.end());
+    candidates.insert(candidates.begin(), {0.0, own});
+    for (const auto& [distance, c] : candidates)
+      if (nodeFree(c) && (distance < 1e-9 || segmentFree(p, lattice_.centre(c)))) return c;
+    return std::nullopt;
+  }
+
+  // A* from `start` to `goal` (both free). On Found, path() is the cell sequence.
+  //
+  // Edges are validated lazily (as in Lazy Weighted A*): expanding a node relaxes its
+  // neighbours with the optimistic step cost without a swept-volume check; the edge to a
+  // node's parent is checked with isSegmentFree only when the node is popped. If it fails, the
+  // node is re-parented to its best closed neighbour whose edge is valid (closed nodes already
+  // have optimal g) and pushed again with that cost, rather than closed: a neighbour still
+  // open may yet offer it a cheaper valid edge. A node is therefore closed only with a
+  // validated parent edge and the minimum key, so with the consistent heuristic the result is
+  // optimal over the lattice graph of valid edges, while a plain expansion costs one
+  // swept-volume check instead of up to 26.
+  Outcome run(const Cell& start, const Cell& goal, unsigned long max_expansions,
+              const ob::PlannerTerminationCondition& ptc) {
+    const Moves& mv = moves();
+    std::priority_queue<Entry, std::vector<Entry>, Later> open;
+    const std::uint64_t start_index = lattice_.index(start), goal_index = lattice_.index(goal);
+    Node& s = node(start_index);
+    s.g = 0.0;
+    s.flags |= kEdgeValid;
+    open.push({lattice_.heuristic(start, goal), 0.0, start_index});
+    std::uint64_t pops = 0;
+    while (!open.empty()) {
+      if (pops++ % 1024 == 0 && ptc()) return Outcome::Timeout;
+      const Entry top = open.top();
+      open.pop();
+      Node& n = node(top.index);
+      if ((n.flags & kClosed) || top.g != n.g) continue;  // a stale entry (lazy deletion)
+      const Cell c = lattice_.cell(top.index);
+      if (!(n.flags & kEdgeValid)) {
+        const Cell p = minus(c, mv.offset[n.parent]);
+        if (segmentFree(lattice_.centre(p), lattice_.centre(c))) {
+          n.flags |= kEdgeValid;
+        } else {
+          if (reparent(c, n, lattice_.index(p))) open.push({n.g + lattice_.heuristic(c, goal), n.g, top.index});
+          continue;
+        }
+      }
+      n.flags |= kClosed;
+      ++expansions_;
+      if (top.index == goal_index) {
+        tracePath(start_index, goal_index);
+        return Outcome::Found;
+      }
+      if (expansions_ >= max_expansions) return Outcome::ExpansionLimit;
+      const std::uint32_t free = freeBlock(c);
+      for (int d = 0; d < 26; ++d) {
+        if (mv.cube[d] & ~free) continue;
+        const Cell v = plus(c, mv.offset[d]);
+        const std::uint64_t vi = lattice_.index(v);
+        Node& m = node(vi);
+        if (m.flags & kClosed) continue;
+        const double g = n.g + mv.length[d] * lattice_.res;
+        if (g < m.g) {
+          m.g = g;
+          m.parent = static_cast<std::int8_t>(d);
+          m.flags &= ~kEdgeValid;
+          open.push({g + lattice_.heuristic(v, goal), g, vi});
+        }
+      }
+    }
+    return Outcome::NoPath;
+  }
+
+  const std::vector<Cell>& path() const { return path_; }
+
+  // Voxel centres along the path. A straight run of equal moves becomes one segment when that
+  // segment is itself free by isSegmentFree (geometrically it is the union of its steps'
+  // swept volumes; the check keeps "every edge passed isSegmentFree" literally true).
+  Path3 centres() {
+    Path3 out{lattice_.centre(path_.front())};
+    for (std::size_t a = 0; a + 1 < path_.size();) {
+      const Cell step = minus(path_[a + 1], path_[a]);
+      std::size_t b = a + 1;
+      while (b + 1 < path_.size() && minus(path_[b + 1], path_[b]) == step) ++b;
+      if (b - a >= 2 && segmentFree(lattice_.centre(path_[a]), lattice_.centre(path_[b]))) {
+        out.push_back(lattice_.centre(path_[b]));
+      } else {
+        for (std::size_t i = a + 1; i <= b; ++i) out.push_back(lattice_.centre(path_[i]));
+      }
+      a = b;
+    }
+    return out;
+  }
+
+  bool segmentFree(const Vec3& a, const Vec3& b) {
+    ++edge_checks_;
+    return obstacles_.isSegmentFree(a, b, body_);
+  }
+
+ private:
+  Node& node(std::uint64_t i) { return dense_.empty() ? sparse_[i] : dense_[i]; }
+
+  bool nodeFree(const Cell& c) {
+    Node& n = node(lattice_.index(c));
+    if (!(n.flags & kKnown)) n.flags |= kKnown | (obstacles_.isFree(lattice_.centre(c), body_) ? kFree : 0);
+    return n.flags & kFree;
+  }
+
+  // Freeness of the 3x3x3 block around c as bits (outside the lattice counts as occupied).
+  std::uint32_t freeBlock(const Cell& c) {
+    std::uint32_t bits = 0;
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x)
+          if (const Cell v = plus(c, {x, y, z}); lattice_.contains(v) && nodeFree(v))
+            bits |= 1u << ((x + 1) + 3 * (y + 1) + 9 * (z + 1));
+    return bits;
+  }
+
+  // After the edge from `failed` to c proved blocked: the cheapest closed neighbour with an
+  // allowed move and a free edge becomes c's parent. False (g = inf) when there is none yet.
+  bool reparent(const Cell& c, Node& n, std::uint64_t failed) {
+    const Moves& mv = moves();
+    const std::uint32_t free = freeBlock(c);
+    std::array<std::pair<double, int>, 26> candidates;
+    std::size_t count = 0;
+    for (int d = 0; d < 26; ++d) {
+      if (mv.cube[d] & ~free) continue;  // the bounding cube is symmetric: same test both ways
+      const std::uint64_t wi = lattice_.index(plus(c, mv.offset[d]));
+      const Node& w = node(wi);
+      if (wi != failed && (w.flags & kClosed)) candidates[count++] = {w.g + mv.length[d] * lattice_.res, d};
+    }
+    std::sort(candidates.begin(), candidates.begin() + count);
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto [g, d] = candidates[k];
+      if (segmentFree(lattice_.centre(plus(c, mv.offset[d])), lattice_.centre(c))) {
+        n.g = g;
+        n.parent = static_cast<std::int8_t>(25 - d);  // the move from the neighbour to c
+        n.flags |= kEdgeValid;
+        return true;
+      }
+    }
+    n.g = kInf;
+    n.parent = -1;
+    n.flags &= ~kEdgeValid;
+    return false;
+  }
+
+  void tracePath(std::uint64_t start_index, std::uint64_t goal_index) {
+    path_.clear();
+    for (std::uint64_t i = goal_index;; i = lattice_.index(minus(lattice_.cell(i), moves().offset[node(i).parent]))) {
+      path_.push_back(lattice_.cell(i));
+      if (i == start_index) break;
+    }
+    std::reverse(path_.begin(), path_.end());
+  }
+
+  const Lattice& lattice_;
+  const ObstacleQuery& obstacles_;
+  const RobotBody& body_;
+  std::atomic<std::uint64_t>& expansions_;
+  std::atomic<std::uint64_t>& edge_checks_;
+  std::vector<Node> dense_;
+  std::unordered_map<std::uint64_t, Node> sparse_;  // references stay valid across inserts
+  std::vector<Cell> path_;
+};
+
+std::string text(const Vec3& p) {
+  std::ostringstream out;
+  out << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return out.str();
+}
+
+}  // namespace
+
+AStar::AStar(const ob::SpaceInformationPtr& si, const PlanningContext& context)
+    : ob::Planner(si, "AStar"), context_(context) {
+  specs_.approximateSolutions = false;
+  // Minimises length over the lattice, whatever the problem's objective; not an anytime
+  // optimiser of that objective in OMPL's sense.
+  specs_.optimizingPaths = false;
+  Planner::declareParam<double>("resolution_m", this, &AStar::setResolution, &AStar::getResolution, "0.:0.01:100.");
+  Planner::declareParam<unsigned long>("max_expansions", this, &AStar::setMaxExpansions, &AStar::getMaxExpansions,
+                                       "1:1:10000000000");
+  addPlannerProgressProperty("expansions INTEGER", [this] { return std::to_string(expansions_.load()); });
+  addPlannerProgressProperty("edge checks INTEGER", [this] { return std::to_string(edge_checks_.load()); });
+}
+
+void AStar::setup() {
+  Planner::setup();
+  const auto& space = si_->getStateSpace();
+  if (space->getType() != ob::STATE_SPACE_REAL_VECTOR || space->getDimension() != 3)
+    throw ompl::Exception(getName(), "needs a 3-D RealVectorStateSpace (x, y, z)");
+}
+
+void AStar::clear() {
+  Planner::clear();
+  solution_.reset();
+  failure_reason_.clear();
+  expansions_ = 0;
+  edge_checks_ = 0;
+}
+
+ob::PlannerStatus AStar::fail(ob::PlannerStatus::StatusType status, std::string reason) {
+  failure_reason_ = std::move(reason);
+  OMPL_INFORM("%s: %s", getName().c_str(), failure_reason_.c_str());
+  return status;
+}
+
+ob::PlannerStatus AStar::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    std::ostringstream out;
+    out.precision(3);
+    out << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s";
+    return out.str();
+  };
+  failure_reason_.clear();
+  expansions_ = 0;
+  edge_checks_ = 0;
+
+  if (!context_.obstacles) return fail(ob::PlannerStatus::ABORT, "no obstacles in the planning context");
+  if (pdef_->getStartStateCount() == 0) return fail(ob::PlannerStatus::INVALID_START, "no start state");
+  const auto* goal_state = dynamic_cast<const ob::GoalState*>(pdef_->getGoal().get());
+  if (!goal_state)
+    return fail(ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE,
+                "the goal must be a single state (ompl::base::GoalState); A* searches towards one goal voxel");
+  const Vec3 start = toVec3(pdef_->getStartState(0));
+  const Vec3 goal = toVec3(goal_state->getState());
+
+  const double res = resolution_m_ > 0.0 ? resolution_m_ : context_.obstacles->resolution_m();
+  std::ostringstream at_res;
+  at_res << "resolution " << res << " m";
+  if (!(res > 0.0) || !std::isfinite(res))
+    return fail(ob::PlannerStatus::ABORT, "invalid lattice " + at_res.str() + "; set resolution_m > 0");
+  const Lattice lattice(context_.bounds, res);
+  if (lattice.nodes() < 1.0)
+    return fail(ob::PlannerStatus::ABORT, "the bounds " + text(context_.bounds.min) + " - " +
+                                              text(context_.bounds.max) + " hold no voxel centre at " + at_res.str());
+  if (lattice.nodes() > static_cast<double>(kMaxNodes))
+    return fail(ob::PlannerStatus::ABORT, "a lattice at " + at_res.str() + " is too large; raise resolution_m");
+
+  const ObstacleQuery& obstacles = *context_.obstacles;
+  const RobotBody& body = context_.robot;
+  for (const auto& [p, what, status] : {std::tuple{start, "start", ob::PlannerStatus::INVALID_START},
+                                        std::tuple{goal, "goal", ob::PlannerStatus::INVALID_GOAL}}) {
+    if (!context_.bounds.contains(p))
+      return fail(status, std::string(what) + " " + text(p) + " is outside the bounds");
+    if (!obstacles.isFree(p, body)) return fail(status, std::string(what) + " " + text(p) + " is in collision");
+  }
+
+  LatticeSearch search(lattice, obstacles, body, expansions_, edge_checks_);
+  const std::optional<Cell> start_cell = search.snap(start);
+  if (!start_cell)
+    return fail(ob::PlannerStatus::INVALID_START,
+                "start " + text(start) + ": neither its voxel nor a neighbouring one is free and reachable by a "
+                "free straight segment at " + at_res.str() + "; lower resolution_m");
+  const std::optional<Cell> goal_cell = search.snap(goal);
+  if (!goal_cell)
+    return fail(ob::PlannerStatus::INVALID_GOAL,
+                "goal " + text(goal) + ": neither its voxel nor a neighbouring one is free and reachable by a "
+                "free straight segment at " + at_res.str() + "; lower resolution_m");
+
+  switch (search.run(*start_cell, *goal_cell, max_expansions_, ptc)) {
+    case Outcome::Found:
+      break;
+    case Outcome::Timeout:
+      return fail(ob::PlannerStatus::TIMEOUT, "stopped (time limit or termination condition) after " +
+                                                  std::to_string(expansions_) + " expansions, " + elapsed() +
+                                                  ", without reaching the goal");
+    case Outcome::ExpansionLimit:
+      return fail(ob::PlannerStatus::ABORT, "expansion limit of " + std::to_string(max_expansions_) +
+                                                " reached after " + elapsed() +
+                                                "; raise max_expansions or the resolution (resolution_m, a "
+                                                "coarser lattice)");
+    case Outcome::NoPath:
+      return fail(ob::PlannerStatus::ABORT, "no lattice path: the goal is not reachable at " + at_res.str() +
+                                                " (" + std::to_string(expansions_) + " voxels expanded, " +
+                                                elapsed() + ")");
+  }
+
+  // Exact start -> snapped start -> ... -> snapped goal -> exact goal, without repeated points.
+  Path3 points{start};
+  for (const Vec3& p : search.centres())
+    if ((p - points.back()).norm() > 1e-9) points.push_back(p);
+  if ((goal - points.back()).norm() > 1e-9 || points.size() < 2) points.push_back(goal);
+
+  solution_ = std::make_shared<ompl::geometric::PathGeometric>(si_);
+  ob::State* state = si_->allocState();
+  for (const Vec3& p : points) {
+    fromVec3(p, state);
+    solution_->append(state);
+  }
+  si_->freeState(state);
+  pdef_->addSolutionPath(solution_, false, 0.0, getName());
+  OMPL_INFORM("%s: %zu waypoints, %.3f m, %llu expansions, %llu edge checks, %s", getName().c_str(), points.size(),
+              solution_->length(), static_cast<unsigned long long>(expansions_.load()),
+              static_cast<unsigned long long>(edge_checks_.load()), elapsed().c_str());
+  return ob::PlannerStatus::EXACT_SOLUTION;
+}
+
+void AStar::getPlannerData(ob::PlannerData& data) const {
+  Planner::getPlannerData(data);
+  if (!solution_) return;
+  const auto& states = solution_->getStates();
+  data.addStartVertex(ob::PlannerDataVertex(states.front()));
+  data.addGoalVertex(ob::PlannerDataVertex(states.back()));
+  for (std::size_t i = 1; i < states.size(); ++i)
+    data.addEdge(ob::PlannerDataVertex(states[i - 1]), ob::PlannerDataVertex(states[i]));
+}
+
+}  // namespace mavplan

@@ -1,0 +1,2 @@
+mavplan_add_plugin(mavplan_trajectory_aware_rrtstar
+  SOURCES plugin.cpp trajectory_aware_rrtstar.cpp trajectory_aware_sampler.cpp)

@@ -1,0 +1,52 @@
+#include "trajectory_aware_sampler.hpp"
+
+#include <mavplan/ompl_collision.hpp>
+#include <mavplan/path_processing.hpp>
+
+#include <cmath>
+
+namespace mavplan {
+
+TrajectoryAwareSampler::TrajectoryAwareSampler(const ompl::base::StateSpace* space, ompl::base::StateSamplerPtr inner,
+                                               ObstacleQueryPtr obstacles, RobotBody body, Path3 trajectory,
+                                               Aabb bounds, TrajectoryAwareSettings settings)
+    : StateSampler(space),
+      inner_(std::move(inner)),
+      obstacles_(std::move(obstacles)),
+      body_(body),
+      trajectory_(std::move(trajectory)),
+      bounds_(bounds),
+      settings_(settings) {}
+
+Vec3 TrajectoryAwareSampler::randomInBall(const Vec3& center, double radius) {
+  // Uniform in the ball: a Gaussian direction and a radius ~ U^(1/3).
+  Vec3 dir(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
+  const double n = dir.norm();
+  if (n == 0.0) return center;
+  return center + dir / n * (radius * std::cbrt(rng_.uniform01()));
+}
+
+void TrajectoryAwareSampler::sampleUniform(ompl::base::State* state) {
+  inner_->sampleUniform(state);
+  if (!obstacles_ || trajectory_.empty()) return;
+  const Vec3 sample = toVec3(state);
+  const auto obstacle = obstacles_->nearestObstacle(sample);
+  if (!obstacle || obstacle->distance_m > settings_.trigger_distance_m) return;
+
+  const Vec3 center = closestPointOnPath(trajectory_, obstacle->point);
+  double radius = settings_.ball_radius_m;
+  for (unsigned round = 0; round <= settings_.attempts; ++round, radius *= 2.0) {
+    for (unsigned i = 0; i < settings_.points_per_attempt; ++i) {
+      const Vec3 c = randomInBall(center, radius);
+      if (!bounds_.contains(c)) continue;
+      if ((c - obstacle->point).norm() <= settings_.fail_safe_distance_m) continue;
+      if (!obstacles_->isFree(c, body_)) continue;
+      fromVec3(c, state);
+      ++refined_;
+      return;
+    }
+  }
+  // No candidate: keep the original sample, so the planner stays probabilistically complete.
+}
+
+}  // namespace mavplan

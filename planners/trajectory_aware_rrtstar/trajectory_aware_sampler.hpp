@@ -1,0 +1,54 @@
+#pragma once
+// The paper's Algorithm 2 ("selecting a proper x_nearest while considering the trajectory"),
+// as a refinement of each drawn sample: when a sample lies near an obstacle, it is replaced by
+// a free point near the target trajectory's closest point to that obstacle, at least
+// fail_safe_distance_m from the obstacle. The planner then connects it to its nearest *tree
+// vertex* as usual. (The authors' code returned the refined point itself as x_nearest, a point
+// not in the tree, and so connected segments that were never collision-checked; keeping
+// OMPL's invariant that x_nearest is a vertex avoids that.)
+#include <mavplan/obstacle_query.hpp>
+
+#include <ompl/base/StateSampler.h>
+#include <ompl/util/RandomNumbers.h>
+
+namespace mavplan {
+
+struct TrajectoryAwareSettings {
+  double trigger_distance_m = 1.0;    // refine samples closer than this to an obstacle
+  double ball_radius_m = 4.0;         // first candidate ball radius around the trajectory point
+  unsigned points_per_attempt = 10;   // candidates per ball
+  unsigned attempts = 2;              // times the radius doubles after the first ball
+  double fail_safe_distance_m = 0.5;  // candidates must be farther than this from the obstacle
+};
+
+class TrajectoryAwareSampler : public ompl::base::StateSampler {
+ public:
+  TrajectoryAwareSampler(const ompl::base::StateSpace* space, ompl::base::StateSamplerPtr inner,
+                         ObstacleQueryPtr obstacles, RobotBody body, Path3 trajectory, Aabb bounds,
+                         TrajectoryAwareSettings settings);
+
+  void sampleUniform(ompl::base::State* state) override;
+  void sampleUniformNear(ompl::base::State* state, const ompl::base::State* near, double distance) override {
+    inner_->sampleUniformNear(state, near, distance);
+  }
+  void sampleGaussian(ompl::base::State* state, const ompl::base::State* mean, double stdDev) override {
+    inner_->sampleGaussian(state, mean, stdDev);
+  }
+
+  // How many samples were replaced by a trajectory-aware candidate (for tests and reports).
+  std::uint64_t refinedSamples() const { return refined_; }
+
+ private:
+  Vec3 randomInBall(const Vec3& center, double radius);
+
+  ompl::base::StateSamplerPtr inner_;
+  ObstacleQueryPtr obstacles_;
+  RobotBody body_;
+  Path3 trajectory_;
+  Aabb bounds_;
+  TrajectoryAwareSettings settings_;
+  ompl::RNG rng_;
+  std::uint64_t refined_ = 0;
+};
+
+}  // namespace mavplan

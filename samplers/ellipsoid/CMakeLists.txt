@@ -1,0 +1,1 @@
+mavplan_add_plugin(mavplan_ellipsoid_sampler SOURCES ellipsoid_sampler.cpp)
