@@ -7,6 +7,8 @@
 #                  an unknown name or out-of-range value is an error
 #     termination: first_solution (default: stop at the first exact solution, the paper's
 #                  setting for real-time replanning) | time_limit (keep improving until the limit)
+#     smooth:      bspline (default: the paper's B-spline, re-checked; falls back to shortcut,
+#                  then to the raw path if it would collide) | shortcut | none
 #     description: free text shown by `mavplan planners`
 #
 # One type may appear under several ids with different parameters.
@@ -18,8 +20,24 @@ samplers:
   uniform:
     type: mavplan::UniformSampler
     description: uniform over the world bounds (the baseline sampler)
+  ellipsoid:
+    type: mavplan::EllipsoidSampler
+    description: the paper's X_reduced, a prolate ellipsoid from start to goal (4 m conjugate diameter)
+    params: {conjugate_diameter_m: 4.0}
 
 planners:
+  improved_rrtstar:
+    type: mavplan::TrajectoryAwareRRTstar
+    sampler: ellipsoid
+    smooth: bspline
+    description: the paper's improved RRT* (X_reduced ellipsoid + trajectory-aware samples), first solution
+    params: {ball_radius_m: 4.0, points_per_attempt: 10, attempts: 2, fail_safe_distance_m: 0.5}
+  rrtstar_ellipsoid:
+    type: ompl::geometric::RRTstar
+    sampler: ellipsoid
+  rrtconnect_ellipsoid:
+    type: ompl::geometric::RRTConnect
+    sampler: ellipsoid
   rrtconnect:
     type: ompl::geometric::RRTConnect
   rrt:

@@ -16,6 +16,7 @@ add_library(mavplan_framework SHARED
   src/registry.cpp
   src/sampler_usage.cpp
   src/world.cpp
+  src/world_generator.cpp
 )
 add_library(mavplan::framework ALIAS mavplan_framework)
 target_include_directories(mavplan_framework PUBLIC
@@ -35,5 +36,6 @@ target_link_libraries(mavplan_world_io PUBLIC mavplan_framework PRIVATE ${OCTOMA
 target_include_directories(mavplan_world_io PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_include_directories(mavplan_world_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
-add_executable(mavplan cli/main.cpp cli/cmd_plugins.cpp cli/cmd_plan.cpp cli/cmd_planners.cpp cli/json_output.cpp)
+add_executable(mavplan cli/main.cpp cli/cmd_plugins.cpp cli/cmd_bench.cpp cli/cmd_plan.cpp cli/cmd_planners.cpp cli/cmd_generate.cpp
+  cli/json_output.cpp)
 target_link_libraries(mavplan PRIVATE mavplan_world_io nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -34,5 +34,17 @@ mavplan_test(test_drone test_drone.cpp)
 mavplan_test(test_cli test_cli.cpp)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_cli mavplan)
+mavplan_test(test_world_generator test_world_generator.cpp)
+add_dependencies(test_world_generator mavplan)  # runs the CLI too
 mavplan_test(test_ellipsoid_sampler test_ellipsoid_sampler.cpp)
 add_dependencies(test_ellipsoid_sampler mavplan_ellipsoid_sampler mavplan_ompl_planners)
+mavplan_test(test_astar test_astar.cpp)
+add_dependencies(test_astar mavplan_astar)
+mavplan_test(test_path_processing test_path_processing.cpp)
+add_dependencies(test_path_processing mavplan_ompl_planners)
+# The sampler is also compiled in, to test it on its own (plugins hide their symbols).
+mavplan_test(test_trajectory_aware_rrtstar test_trajectory_aware_rrtstar.cpp
+  ${PROJECT_SOURCE_DIR}/planners/trajectory_aware_rrtstar/trajectory_aware_sampler.cpp)
+target_include_directories(test_trajectory_aware_rrtstar PRIVATE ${PROJECT_SOURCE_DIR}/planners/trajectory_aware_rrtstar)
+add_dependencies(test_trajectory_aware_rrtstar mavplan_trajectory_aware_rrtstar mavplan_ellipsoid_sampler
+  mavplan_ompl_planners)

@@ -2,16 +2,18 @@
 // samples stay inside the ellipsoid and the bounds, are uniform, the long axis points from start
 // to goal, the fallbacks and the vehicle sphere fire when they should, and real planners draw
 // from it. The sampler's RNG is OMPL's (unseeded here), so statistical checks use +-5 sigma.
+#include <mavplan/planning.hpp>
+#include <mavplan/plugin_loader.hpp>
+#include <mavplan/world.hpp>
+
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/Exception.h>
 
 #include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <map>
-#include <mavplan/planning.hpp>
-#include <mavplan/plugin_loader.hpp>
-#include <mavplan/world.hpp>
 #include <random>
 
 #include "analytic_world.hpp"
@@ -136,7 +138,7 @@ TEST(EllipsoidSampler, EverySampleIsInsideTheEllipsoidAndTheBounds) {
     Query s(c - 0.5 * l * dir, c + 0.5 * l * dir);
     s.params = kOnlyEllipsoid;
     s.params["max_bound_rejections"] =
-        std::int64_t{1000000};  // the ellipsoid pokes out: reject, never fall back
+        std::int64_t{10000};  // the ellipsoid pokes out: reject, never fall back
     const Ellipsoid e(s.start, s.goal, 1.0, 4.0);
     for (const Vec3& p : draw(s, 2000)) {
       ASSERT_LE(e.q(p), 1 + 1e-9) << "direction " << dir.transpose() << ", sample " << p.transpose();
@@ -177,7 +179,7 @@ TEST(EllipsoidSampler, LongAxisPointsFromStartToGoal) {
     Query s{Vec3(5, 5, 5) - 3 * dir, Vec3(5, 5, 5) + 3 * dir};
     s.bounds = Aabb{Vec3::Constant(-10), Vec3::Constant(20)};
     s.params = kOnlyEllipsoid;
-    const auto pts = draw(s, 4000);
+    const auto pts = draw(s, 20000);
     Vec3 mean = Vec3::Zero();
     for (const Vec3& p : pts) mean += p / pts.size();
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
@@ -185,9 +187,12 @@ TEST(EllipsoidSampler, LongAxisPointsFromStartToGoal) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
     const Vec3 principal = eig.eigenvectors().col(2);  // eigenvalues ascend
     EXPECT_GT(std::abs(principal.dot(dir)), 0.99) << "direction " << dir.transpose();
-    // Variance along the axis of a uniform solid ellipsoid: a^2 / 5, a = (6 + 1) / 2.
-    EXPECT_NEAR(eig.eigenvalues()[2], 3.5 * 3.5 / 5, 0.15) << dir.transpose();
-    EXPECT_NEAR(eig.eigenvalues()[1], 2.0 * 2.0 / 5, 0.08) << dir.transpose();
+    // Variance along a semi-axis s of a uniform solid ellipsoid: s^2 / 5 (a = (6 + 1) / 2 along,
+    // b = 2 across). A squared unit-ball coordinate has standard deviation 0.214: +-5 sigma.
+    const double sigma = 0.214 / std::sqrt(static_cast<double>(pts.size()));
+    EXPECT_NEAR(eig.eigenvalues()[2], 3.5 * 3.5 / 5, 5 * 3.5 * 3.5 * sigma) << dir.transpose();
+    EXPECT_NEAR(eig.eigenvalues()[0] + eig.eigenvalues()[1], 2 * 2.0 * 2.0 / 5, 10 * 2.0 * 2.0 * sigma)
+        << dir.transpose();
   }
 }
 
@@ -295,8 +300,7 @@ TEST(EllipsoidSampler, RealPlannersDrawFromItAndStayInsideTheEllipsoid) {
       "             vehicle_sphere_probability: 0.0}\n"
       "planners:\n"
       "  rrtconnect_ellipse: {type: ompl::geometric::RRTConnect, sampler: ellipse}\n"
-      "  rrtstar_ellipse: {type: ompl::geometric::RRTstar, sampler: ellipse}\n"
-      "  informed_ellipse: {type: ompl::geometric::InformedRRTstar, sampler: ellipse}\n"));
+      "  rrtstar_ellipse: {type: ompl::geometric::RRTstar, sampler: ellipse}\n"));
   const PlanningProblem problem = loadProblem(problem_file);
   const Ellipsoid e(problem.start, problem.goal, 1.0, 4.0);
   const auto truth = mavplan::test::AnalyticWorld::fromProblemFile(problem_file);
@@ -315,11 +319,4 @@ TEST(EllipsoidSampler, RealPlannersDrawFromItAndStayInsideTheEllipsoid) {
     const auto check = truth.checkPath(r.waypoints, problem.robot);
     EXPECT_TRUE(check.free) << id << ": " << check.describe();
   }
-  // The README's caveat: informed planners bypass the configured sampler altogether.
-  PlanRequest request;
-  request.planner_id = "informed_ellipse";
-  request.time_limit_s = 5.0;
-  const PlanResult informed = plan(registry, problem, request);
-  EXPECT_TRUE(informed.solved);
-  EXPECT_EQ(informed.sampler_samples, 0u);
 }

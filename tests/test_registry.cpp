@@ -128,3 +128,21 @@ TEST(Registry, SamplerParametersAreValidatedAgainstTheirDeclaration) {
                                         "planners:\n  r: {type: ompl::geometric::RRT}\n");
   EXPECT_CONTAINS(msg, "samplers.u.params.sigma: unknown key");
 }
+
+TEST(Registry, PairingASamplerWithAPlannerThatIgnoresItIsAnError) {
+  // OMPL's informed planners draw from their own informed sampler, never the space's.
+  for (const char* type : {"ompl::geometric::InformedRRTstar", "ompl::geometric::BITstar"}) {
+    const std::string msg = registryError("ignored_sampler.yaml", std::string("samplers:\n  u: {type: mavplan::UniformSampler}\n"
+                                                                              "planners:\n  p: {type: ") +
+                                                                      type + ", sampler: u}\n");
+    EXPECT_CONTAINS(msg, "ignored_sampler.yaml:4:");
+    EXPECT_CONTAINS(msg, "never draws from sampler 'u'");
+  }
+  // RRT* with informed sampling switched on too; without it the pairing is fine.
+  EXPECT_CONTAINS(registryError("ignored_sampler2.yaml",
+                                "samplers:\n  u: {type: mavplan::UniformSampler}\nplanners:\n"
+                                "  p: {type: ompl::geometric::RRTstar, sampler: u, params: {informed_sampling: true}}\n"),
+                  "never draws from sampler");
+  EXPECT_NO_THROW(registryFrom("used_sampler.yaml", "samplers:\n  u: {type: mavplan::UniformSampler}\nplanners:\n"
+                                                    "  p: {type: ompl::geometric::RRTstar, sampler: u}\n"));
+}

@@ -12,5 +12,7 @@ using Action = std::function<int()>;
 void addPluginsCommand(CLI::App& app, Action& run);
 void addPlannersCommand(CLI::App& app, Action& run);
 void addPlanCommand(CLI::App& app, Action& run);
+void addGenerateCommand(CLI::App& app, Action& run);
+void addBenchCommand(CLI::App& app, Action& run);
 
 }  // namespace mavplan::cli

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   mavplan::cli::addPluginsCommand(app, run);
   mavplan::cli::addPlannersCommand(app, run);
   mavplan::cli::addPlanCommand(app, run);
+  mavplan::cli::addGenerateCommand(app, run);
+  mavplan::cli::addBenchCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,10 @@
 #include "sampler_usage.hpp"
 
 #include <ompl/base/Planner.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
@@ -45,6 +49,39 @@ std::string checkRangeSuggestion(const std::string& suggestion, const std::strin
     return msg.str();
   }
   return "";
+}
+
+// Some OMPL planners (the informed ones: InformedRRTstar, SORRTstar, BITstar, ABITstar,
+// AITstar, RRTstar with informed_sampling or sample_rejection) draw from OMPL's informed sampler
+// and silently ignore the space's sampler allocator. A pairing that would be ignored is an
+// error: one short probe solve in an empty unit cube shows whether the sampler is drawn from.
+std::string samplerBypassed(const PlannerInstance& planner, const SamplerInstance& sampler) {
+  auto si = makeProbeSpace();
+  PlanningContext context;
+  context.start = Vec3::Constant(0.1);
+  context.goal = Vec3::Constant(0.9);
+  context.bounds = Aabb{Vec3::Zero(), Vec3::Ones()};
+  context.target_trajectory = {context.start, context.goal};
+  auto samples = std::make_shared<std::uint64_t>(0);
+  si->getStateSpace()->setStateSamplerAllocator(
+      countingAllocator(makeSamplerAllocator(sampler.entry, sampler.params, context), samples));
+  auto probe = makePlanner(planner.entry, si, context);
+  if (!applyOmplParams(*probe, planner.params).empty()) return "";  // reported elsewhere
+  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+  for (int i = 0; i < 3; ++i) start[i] = context.start[i], goal[i] = context.goal[i];
+  pdef->setStartAndGoalStates(start, goal);
+  auto objective = std::make_shared<ompl::base::PathLengthOptimizationObjective>(si);
+  objective->setCostThreshold(objective->infiniteCost());
+  pdef->setOptimizationObjective(objective);
+  probe->setProblemDefinition(pdef);
+  probe->solve(ompl::base::plannerOrTerminationCondition(ompl::base::timedPlannerTerminationCondition(0.05),
+                                                         ompl::base::exactSolnPlannerTerminationCondition(pdef)));
+  if (*samples > 0) return "";
+  return "planner type '" + planner.type + "' never draws from sampler '" + sampler.id +
+         "' (OMPL's informed planners use their own informed sampler); pair the sampler with a planner that "
+         "uses the space's sampler (RRTstar without informed_sampling, RRTConnect, RRT, PRMstar, FMT, ...) or "
+         "remove 'sampler:'";
 }
 
 }  // namespace
@@ -186,6 +223,10 @@ PlannerRegistry PlannerRegistry::fromNode(const ConfigNode& root, std::shared_pt
         if (auto err = applyOmplParams(*probe, {{key, text}}); !err.empty()) value.fail(err);
         inst.params[key] = text;
       }
+    }
+    if (!inst.sampler_id.empty()) {
+      const std::string problem = samplerBypassed(inst, registry.sampler(inst.sampler_id));
+      if (!problem.empty()) node.required("sampler").fail(problem);
     }
     registry.planners_.push_back(std::move(inst));
   }

@@ -96,9 +96,7 @@ struct Lattice {
     return {static_cast<std::int64_t>(i % nx), static_cast<std::int64_t>((i / nx) % ny),
             static_cast<std::int64_t>(i / (nx * ny))};
   }
-  Vec3 centre(const Cell& c) const {
-    return origin + res * Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5);
-  }
+  Vec3 centre(const Cell& c) const { return origin + res * Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5); }
   // The voxel holding p, clamped into the lattice.
   Cell cellOf(const Vec3& p) const {
     Cell c;
@@ -141,7 +139,11 @@ class LatticeSearch {
  public:
   LatticeSearch(const Lattice& lattice, const ObstacleQuery& obstacles, const RobotBody& body,
                 std::atomic<std::uint64_t>& expansions, std::atomic<std::uint64_t>& edge_checks)
-      : lattice_(lattice), obstacles_(obstacles), body_(body), expansions_(expansions), edge_checks_(edge_checks) {
+      : lattice_(lattice),
+        obstacles_(obstacles),
+        body_(body),
+        expansions_(expansions),
+        edge_checks_(edge_checks) {
     if (lattice.nodes() <= kDenseNodeLimit) dense_.resize(static_cast<std::size_t>(lattice.nodes()));
   }
 
@@ -193,7 +195,8 @@ class LatticeSearch {
         if (segmentFree(lattice_.centre(p), lattice_.centre(c))) {
           n.flags |= kEdgeValid;
         } else {
-          if (reparent(c, n, lattice_.index(p))) open.push({n.g + lattice_.heuristic(c, goal), n.g, top.index});
+          if (reparent(c, n, lattice_.index(p)))
+            open.push({n.g + lattice_.heuristic(c, goal), n.g, top.index});
           continue;
         }
       }
@@ -300,7 +303,8 @@ class LatticeSearch {
 
   void tracePath(std::uint64_t start_index, std::uint64_t goal_index) {
     path_.clear();
-    for (std::uint64_t i = goal_index;; i = lattice_.index(minus(lattice_.cell(i), moves().offset[node(i).parent]))) {
+    for (std::uint64_t i = goal_index;;
+         i = lattice_.index(minus(lattice_.cell(i), moves().offset[node(i).parent]))) {
       path_.push_back(lattice_.cell(i));
       if (i == start_index) break;
     }
@@ -331,9 +335,10 @@ AStar::AStar(const ob::SpaceInformationPtr& si, const PlanningContext& context)
   // Minimises length over the lattice, whatever the problem's objective; not an anytime
   // optimiser of that objective in OMPL's sense.
   specs_.optimizingPaths = false;
-  Planner::declareParam<double>("resolution_m", this, &AStar::setResolution, &AStar::getResolution, "0.:0.01:100.");
-  Planner::declareParam<unsigned long>("max_expansions", this, &AStar::setMaxExpansions, &AStar::getMaxExpansions,
-                                       "1:1:10000000000");
+  Planner::declareParam<double>("resolution_m", this, &AStar::setResolution, &AStar::getResolution,
+                                "0.:0.01:100.");
+  Planner::declareParam<unsigned long>("max_expansions", this, &AStar::setMaxExpansions,
+                                       &AStar::getMaxExpansions, "1:1:10000000000");
   addPlannerProgressProperty("expansions INTEGER", [this] { return std::to_string(expansions_.load()); });
   addPlannerProgressProperty("edge checks INTEGER", [this] { return std::to_string(edge_checks_.load()); });
 }
@@ -376,8 +381,9 @@ ob::PlannerStatus AStar::solve(const ob::PlannerTerminationCondition& ptc) {
   if (pdef_->getStartStateCount() == 0) return fail(ob::PlannerStatus::INVALID_START, "no start state");
   const auto* goal_state = dynamic_cast<const ob::GoalState*>(pdef_->getGoal().get());
   if (!goal_state)
-    return fail(ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE,
-                "the goal must be a single state (ompl::base::GoalState); A* searches towards one goal voxel");
+    return fail(
+        ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE,
+        "the goal must be a single state (ompl::base::GoalState); A* searches towards one goal voxel");
   const Vec3 start = toVec3(pdef_->getStartState(0));
   const Vec3 goal = toVec3(goal_state->getState());
 
@@ -389,9 +395,11 @@ ob::PlannerStatus AStar::solve(const ob::PlannerTerminationCondition& ptc) {
   const Lattice lattice(context_.bounds, res);
   if (lattice.nodes() < 1.0)
     return fail(ob::PlannerStatus::ABORT, "the bounds " + text(context_.bounds.min) + " - " +
-                                              text(context_.bounds.max) + " hold no voxel centre at " + at_res.str());
+                                              text(context_.bounds.max) + " hold no voxel centre at " +
+                                              at_res.str());
   if (lattice.nodes() > static_cast<double>(kMaxNodes))
-    return fail(ob::PlannerStatus::ABORT, "a lattice at " + at_res.str() + " is too large; raise resolution_m");
+    return fail(ob::PlannerStatus::ABORT,
+                "a lattice at " + at_res.str() + " is too large; raise resolution_m");
 
   const ObstacleQuery& obstacles = *context_.obstacles;
   const RobotBody& body = context_.robot;
@@ -399,20 +407,25 @@ ob::PlannerStatus AStar::solve(const ob::PlannerTerminationCondition& ptc) {
                                         std::tuple{goal, "goal", ob::PlannerStatus::INVALID_GOAL}}) {
     if (!context_.bounds.contains(p))
       return fail(status, std::string(what) + " " + text(p) + " is outside the bounds");
-    if (!obstacles.isFree(p, body)) return fail(status, std::string(what) + " " + text(p) + " is in collision");
+    if (!obstacles.isFree(p, body))
+      return fail(status, std::string(what) + " " + text(p) + " is in collision");
   }
 
   LatticeSearch search(lattice, obstacles, body, expansions_, edge_checks_);
   const std::optional<Cell> start_cell = search.snap(start);
   if (!start_cell)
     return fail(ob::PlannerStatus::INVALID_START,
-                "start " + text(start) + ": neither its voxel nor a neighbouring one is free and reachable by a "
-                "free straight segment at " + at_res.str() + "; lower resolution_m");
+                "start " + text(start) +
+                    ": neither its voxel nor a neighbouring one is free and reachable by a "
+                    "free straight segment at " +
+                    at_res.str() + "; lower resolution_m");
   const std::optional<Cell> goal_cell = search.snap(goal);
   if (!goal_cell)
     return fail(ob::PlannerStatus::INVALID_GOAL,
-                "goal " + text(goal) + ": neither its voxel nor a neighbouring one is free and reachable by a "
-                "free straight segment at " + at_res.str() + "; lower resolution_m");
+                "goal " + text(goal) +
+                    ": neither its voxel nor a neighbouring one is free and reachable by a "
+                    "free straight segment at " +
+                    at_res.str() + "; lower resolution_m");
 
   switch (search.run(*start_cell, *goal_cell, max_expansions_, ptc)) {
     case Outcome::Found:
@@ -446,8 +459,8 @@ ob::PlannerStatus AStar::solve(const ob::PlannerTerminationCondition& ptc) {
   }
   si_->freeState(state);
   pdef_->addSolutionPath(solution_, false, 0.0, getName());
-  OMPL_INFORM("%s: %zu waypoints, %.3f m, %llu expansions, %llu edge checks, %s", getName().c_str(), points.size(),
-              solution_->length(), static_cast<unsigned long long>(expansions_.load()),
+  OMPL_INFORM("%s: %zu waypoints, %.3f m, %llu expansions, %llu edge checks, %s", getName().c_str(),
+              points.size(), solution_->length(), static_cast<unsigned long long>(expansions_.load()),
               static_cast<unsigned long long>(edge_checks_.load()), elapsed().c_str());
   return ob::PlannerStatus::EXACT_SOLUTION;
 }

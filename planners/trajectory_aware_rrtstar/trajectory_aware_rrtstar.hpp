@@ -2,7 +2,11 @@
 // The paper's improved RRT* planner (Kulathunga et al., Algorithm 3 with Algorithm 2): OMPL's
 // RRT* whose samples near obstacles are pulled to free points beside the target trajectory
 // (see trajectory_aware_sampler.hpp), stopping at the first exact solution by default (the
-// paper plans for feasibility in real time) or refining for refine_time_s more.
+// paper plans for feasibility in real time) or refining for refine_time_s more. It stops at
+// the first solution whatever the caller's condition allows, so `termination: time_limit`
+// means "first solution + refine_time_s, within the limit"; with mavplan's default
+// `termination: first_solution` the caller's condition itself ends at the first solution, so
+// refine_time_s has no time to run (solve() warns).
 //
 // Like OMPL's InformedRRTstar this is a thin extension: RRTstar does all the tree work; this
 // class only chooses the sampler and the termination. Pair it with mavplan::EllipsoidSampler
@@ -20,6 +24,7 @@ class TrajectoryAwareRRTstar : public ompl::geometric::RRTstar {
   TrajectoryAwareRRTstar(const ompl::base::SpaceInformationPtr& si, const PlanningContext& context);
 
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
 
   void setTriggerDistance(double d) { settings_.trigger_distance_m = d; }
   double getTriggerDistance() const { return settings_.trigger_distance_m; }
@@ -34,7 +39,9 @@ class TrajectoryAwareRRTstar : public ompl::geometric::RRTstar {
   void setRefineTime(double t) { refine_time_s_ = t; }
   double getRefineTime() const { return refine_time_s_; }
 
-  // Samples replaced by trajectory-aware candidates in the last solve().
+  // Samples replaced by trajectory-aware candidates since the last clear() (a new planner
+  // starts at 0). Also the planner progress property "refined samples INTEGER", so callers
+  // holding only an ompl::base::Planner (and OMPL's Benchmark) can read it.
   std::uint64_t refinedSamples() const;
 
  private:
@@ -42,6 +49,9 @@ class TrajectoryAwareRRTstar : public ompl::geometric::RRTstar {
   TrajectoryAwareSettings settings_;
   double refine_time_s_ = 0.0;
   std::shared_ptr<TrajectoryAwareSampler> refining_sampler_;
+  // Shared with the sampler; atomic because progress properties may be polled from another
+  // thread while solve() runs.
+  std::shared_ptr<std::atomic<std::uint64_t>> refined_ = std::make_shared<std::atomic<std::uint64_t>>(0);
 };
 
 }  // namespace mavplan

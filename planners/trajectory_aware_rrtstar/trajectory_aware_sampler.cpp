@@ -9,14 +9,16 @@ namespace mavplan {
 
 TrajectoryAwareSampler::TrajectoryAwareSampler(const ompl::base::StateSpace* space, ompl::base::StateSamplerPtr inner,
                                                ObstacleQueryPtr obstacles, RobotBody body, Path3 trajectory,
-                                               Aabb bounds, TrajectoryAwareSettings settings)
+                                               Aabb bounds, TrajectoryAwareSettings settings,
+                                               std::shared_ptr<std::atomic<std::uint64_t>> refined_counter)
     : StateSampler(space),
       inner_(std::move(inner)),
       obstacles_(std::move(obstacles)),
       body_(body),
       trajectory_(std::move(trajectory)),
       bounds_(bounds),
-      settings_(settings) {}
+      settings_(settings),
+      refined_(refined_counter ? std::move(refined_counter) : std::make_shared<std::atomic<std::uint64_t>>(0)) {}
 
 Vec3 TrajectoryAwareSampler::randomInBall(const Vec3& center, double radius) {
   // Uniform in the ball: a Gaussian direction and a radius ~ U^(1/3).
@@ -39,10 +41,14 @@ void TrajectoryAwareSampler::sampleUniform(ompl::base::State* state) {
     for (unsigned i = 0; i < settings_.points_per_attempt; ++i) {
       const Vec3 c = randomInBall(center, radius);
       if (!bounds_.contains(c)) continue;
-      if ((c - obstacle->point).norm() <= settings_.fail_safe_distance_m) continue;
       if (!obstacles_->isFree(c, body_)) continue;
+      // Farther than fail_safe from *every* obstacle, not only from the one that triggered the
+      // refinement (the paper's test): next to a wall or in a voxel map, a point beyond fail_safe
+      // of one obstacle point can still touch the next one. Implies the paper's condition.
+      const auto nearest = obstacles_->nearestObstacle(c);
+      if (nearest && nearest->distance_m <= settings_.fail_safe_distance_m) continue;
       fromVec3(c, state);
-      ++refined_;
+      refined_->fetch_add(1, std::memory_order_relaxed);
       return;
     }
   }

@@ -1,15 +1,20 @@
 #pragma once
 // The paper's Algorithm 2 ("selecting a proper x_nearest while considering the trajectory"),
 // as a refinement of each drawn sample: when a sample lies near an obstacle, it is replaced by
-// a free point near the target trajectory's closest point to that obstacle, at least
-// fail_safe_distance_m from the obstacle. The planner then connects it to its nearest *tree
-// vertex* as usual. (The authors' code returned the refined point itself as x_nearest, a point
-// not in the tree, and so connected segments that were never collision-checked; keeping
-// OMPL's invariant that x_nearest is a vertex avoids that.)
+// a free point near the target trajectory's closest point to that obstacle, farther than
+// fail_safe_distance_m from every obstacle (centre distance; the paper only measures it from the
+// triggering obstacle point, which leaves no clearance in clutter). The planner then connects it
+// to its nearest *tree vertex* as usual. (The authors' code returned the refined point itself as
+// x_nearest, a point not in the tree, and so connected segments that were never
+// collision-checked; keeping OMPL's invariant that x_nearest is a vertex avoids that.)
 #include <mavplan/obstacle_query.hpp>
 
 #include <ompl/base/StateSampler.h>
 #include <ompl/util/RandomNumbers.h>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
 
 namespace mavplan {
 
@@ -18,14 +23,17 @@ struct TrajectoryAwareSettings {
   double ball_radius_m = 4.0;         // first candidate ball radius around the trajectory point
   unsigned points_per_attempt = 10;   // candidates per ball
   unsigned attempts = 2;              // times the radius doubles after the first ball
-  double fail_safe_distance_m = 0.5;  // candidates must be farther than this from the obstacle
+  double fail_safe_distance_m = 0.5;  // candidates must be farther than this from any obstacle
 };
 
 class TrajectoryAwareSampler : public ompl::base::StateSampler {
  public:
+  // `refined_counter`, when given, is incremented for every refined sample (shared with the
+  // planner, which reports it as a progress property that other threads may poll).
   TrajectoryAwareSampler(const ompl::base::StateSpace* space, ompl::base::StateSamplerPtr inner,
                          ObstacleQueryPtr obstacles, RobotBody body, Path3 trajectory, Aabb bounds,
-                         TrajectoryAwareSettings settings);
+                         TrajectoryAwareSettings settings,
+                         std::shared_ptr<std::atomic<std::uint64_t>> refined_counter = nullptr);
 
   void sampleUniform(ompl::base::State* state) override;
   void sampleUniformNear(ompl::base::State* state, const ompl::base::State* near, double distance) override {
@@ -36,7 +44,7 @@ class TrajectoryAwareSampler : public ompl::base::StateSampler {
   }
 
   // How many samples were replaced by a trajectory-aware candidate (for tests and reports).
-  std::uint64_t refinedSamples() const { return refined_; }
+  std::uint64_t refinedSamples() const { return refined_->load(std::memory_order_relaxed); }
 
  private:
   Vec3 randomInBall(const Vec3& center, double radius);
@@ -48,7 +56,7 @@ class TrajectoryAwareSampler : public ompl::base::StateSampler {
   Aabb bounds_;
   TrajectoryAwareSettings settings_;
   ompl::RNG rng_;
-  std::uint64_t refined_ = 0;
+  std::shared_ptr<std::atomic<std::uint64_t>> refined_;
 };
 
 }  // namespace mavplan

@@ -1,11 +1,13 @@
 #include "ellipsoid_sampler.hpp"
 
+#include <mavplan/ompl_collision.hpp>
+#include <mavplan/plugin.hpp>
+
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Exception.h>
 
 #include <cmath>
-#include <mavplan/ompl_collision.hpp>
-#include <mavplan/plugin.hpp>
+#include <optional>
 
 namespace mavplan {
 
@@ -49,10 +51,10 @@ EllipsoidSampler::EllipsoidSampler(const ompl::base::StateSpace* space,
 }
 
 Vec3 EllipsoidSampler::drawInside(const SamplingEllipsoid& e) {
-  Vec3 dir;
-  do dir = Vec3(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
-  while (dir.squaredNorm() < 1e-24);                  // an isotropic Gaussian has no preferred direction
-  const double radius = rng_.uniform01();  // P(r <= s) = s^3: uniform in volume
+  // An isotropic Gaussian has no preferred direction: normalised, it is uniform on the sphere.
+  Vec3 dir(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
+  while (dir.squaredNorm() < 1e-24) dir = Vec3(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
+  const double radius = std::cbrt(rng_.uniform01());  // P(r <= s) = s^3: uniform in volume
   return e.center + e.rotation * (radius / dir.norm() * dir).cwiseProduct(e.semi_axes);
 }
 
@@ -145,9 +147,8 @@ std::shared_ptr<const mavplan::EllipsoidSamplerRegions> makeRegions(const mavpla
     r->reduced.semi_axes = mavplan::Vec3::Constant(conjugate_radius);  // start == goal: no axis, a sphere
   }
   // Computed once per query, not per draw: the start does not move during one planning query.
-  if (context.obstacles)
-    if (auto nearest = context.obstacles->nearestObstacle(context.start))
-      r->use_vehicle_sphere = nearest->distance_m <= params.getDouble("near_obstacle_distance_m");
+  const auto nearest = context.obstacles ? context.obstacles->nearestObstacle(context.start) : std::nullopt;
+  r->use_vehicle_sphere = nearest && nearest->distance_m <= params.getDouble("near_obstacle_distance_m");
   r->vehicle_sphere.center = context.start;
   r->vehicle_sphere.semi_axes = mavplan::Vec3::Constant(params.getDouble("vehicle_sphere_radius_m"));
   r->vehicle_sphere_probability = params.getDouble("vehicle_sphere_probability");

@@ -22,6 +22,9 @@ class BSpline {
 
   int degree() const { return degree_; }
   const Path3& controlPoints() const { return points_; }
+  // The clamped knot vector (controlPoints().size() + degree() + 1 values in [0, 1]); empty
+  // for a single control point.
+  const std::vector<double>& knots() const { return knots_; }
 
  private:
   std::size_t span(double u) const;
