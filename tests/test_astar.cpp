@@ -232,6 +232,22 @@ TEST(AStar, OccupiedStartVoxelSnapsToAFreeNeighbour) {
   EXPECT_LT((r.path[1] - start).norm(), 1.0);  // a neighbouring centre
 }
 
+TEST(AStar, StartBoxedInWithinItsVoxelFailsAsInvalidStart) {
+  // A 0.6 m square of thin plates round the start: it is free, but no voxel centre (its own
+  // or a neighbour's) can be reached by a free segment.
+  Scene s = layer(7, 7, 0.1);
+  const Vec3 start(2.1, 2.9, 0.5);
+  for (const double side : {-0.3, 0.3}) {
+    s.addBox(start + Vec3(side, 0, 0), Vec3(0.02, 0.62, 1));
+    s.addBox(start + Vec3(0, side, 0), Vec3(0.62, 0.02, 1));
+  }
+  ASSERT_TRUE(s.world->isFree(start, s.body));
+  const Attempt r = solve(s, start, cell(5, 5));
+  EXPECT_EQ(r.status, ob::PlannerStatus::INVALID_START);
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_CONTAINS(r.reason, "neither its voxel nor a neighbouring one is free and reachable");
+}
+
 TEST(AStar, EnclosedGoalFailsWithNoLatticePath) {
   Scene s = layer(7, 7, 0.1);
   for (int i = 3; i <= 5; ++i)

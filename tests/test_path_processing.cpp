@@ -94,8 +94,8 @@ double maxTurnDeg(const Path3& curve) {
 }
 
 // An uneven, non-planar control polygon (segment lengths 0.2 .. 4.9 m): non-uniform knots.
-const Path3 kUneven = {Vec3(0, 0, 0), Vec3(0.2, 0, 0),  Vec3(0.4, 0.1, 0), Vec3(1, 2, 0.5),   Vec3(5, 2.5, 1),
-                       Vec3(5.2, 3, 3), Vec3(2, 6, 2), Vec3(2.5, 6.4, 2), Vec3(7, 7, 0)};
+const Path3 kUneven = {Vec3(0, 0, 0),   Vec3(0.2, 0, 0), Vec3(0.4, 0.1, 0), Vec3(1, 2, 0.5), Vec3(5, 2.5, 1),
+                       Vec3(5.2, 3, 3), Vec3(2, 6, 2),   Vec3(2.5, 6.4, 2), Vec3(7, 7, 0)};
 
 // ---- Scenes: the same obstacles in FclWorld (what smoothing checks) and the oracle.
 
@@ -224,7 +224,8 @@ TEST(BSpline, KnotsAreClampedChordLengthAverages) {
   // The uneven polygon really gives uneven knots (so the next test is a non-uniform case).
   const std::vector<double> k = BSpline(kUneven, 2).knots();
   double lo = 1, hi = 0;
-  for (std::size_t i = 3; i + 3 < k.size(); ++i) lo = std::min(lo, k[i] - k[i - 1]), hi = std::max(hi, k[i] - k[i - 1]);
+  for (std::size_t i = 3; i + 3 < k.size(); ++i)
+    lo = std::min(lo, k[i] - k[i - 1]), hi = std::max(hi, k[i] - k[i - 1]);
   EXPECT_GT(hi, 5 * lo);
 }
 
@@ -252,7 +253,8 @@ TEST(BSpline, MatchesAnIndependentCoxDeBoorEvaluationOnNonUniformKnots) {
 
 TEST(BSpline, QuadraticCurveIsC1NoDirectionJumps) {
   // A polygon with right-angle corners, densified as smoothPath does, and the uneven polygon.
-  const Path3 corners = densify({Vec3(0, 0, 0), Vec3(4, 0, 0), Vec3(4, 4, 0), Vec3(4, 4, 4), Vec3(0, 4, 4)}, 0.5);
+  const Path3 corners =
+      densify({Vec3(0, 0, 0), Vec3(4, 0, 0), Vec3(4, 4, 0), Vec3(4, 4, 4), Vec3(0, 4, 4)}, 0.5);
   for (const Path3* control : {&corners, &kUneven}) {
     const Path3 curve = BSpline(*control, 2).sample(200001);
     EXPECT_LT(maxTurnDeg(curve), 1.0);
@@ -399,7 +401,8 @@ TEST(SmoothPath, FallbackChainBSplineThenShortcutThenRaw) {
     ASSERT_FALSE(polylineFree(splineAttempt(tight.raw, spacing), *tight.scene.world, tight.body))
         << "precondition: the spline at spacing " << spacing << " collides";
   const auto si = makeSpaceInformation(tight.scene.bounds, tight.scene.world, tight.body);
-  const SmoothingResult shortcut = smoothPath(tight.raw, Smoothing::BSpline, *tight.scene.world, tight.body, si);
+  const SmoothingResult shortcut =
+      smoothPath(tight.raw, Smoothing::BSpline, *tight.scene.world, tight.body, si);
   EXPECT_EQ(shortcut.used, "shortcut");
   auto check = tight.scene.truth.checkPath(shortcut.path, tight.body);
   EXPECT_TRUE(check.free) << check.describe();
@@ -407,7 +410,8 @@ TEST(SmoothPath, FallbackChainBSplineThenShortcutThenRaw) {
   EXPECT_EQ(shortcut.path.back(), tight.raw.back());
 
   // Without a SpaceInformation there is no shortcutting: the raw path, unchanged.
-  const SmoothingResult none = smoothPath(tight.raw, Smoothing::BSpline, *tight.scene.world, tight.body, nullptr);
+  const SmoothingResult none =
+      smoothPath(tight.raw, Smoothing::BSpline, *tight.scene.world, tight.body, nullptr);
   EXPECT_EQ(none.used, "none");
   EXPECT_EQ(none.path, tight.raw);
 
@@ -416,7 +420,8 @@ TEST(SmoothPath, FallbackChainBSplineThenShortcutThenRaw) {
   ASSERT_TRUE(polylineFree(loose.raw, *loose.scene.world, loose.body));
   ASSERT_FALSE(polylineFree(splineAttempt(loose.raw, 0.5), *loose.scene.world, loose.body))
       << "precondition: the first attempt collides";
-  const SmoothingResult halved = smoothPath(loose.raw, Smoothing::BSpline, *loose.scene.world, loose.body, nullptr);
+  const SmoothingResult halved =
+      smoothPath(loose.raw, Smoothing::BSpline, *loose.scene.world, loose.body, nullptr);
   EXPECT_EQ(halved.used, "bspline");
   check = loose.scene.truth.checkPath(halved.path, loose.body);
   EXPECT_TRUE(check.free) << check.describe();
@@ -465,7 +470,8 @@ TEST(SmoothPath, NeverReturnsACollidingPathOnRandomHuggingPolylines) {
       scene.addBox(Vec3(in(1, 9), in(1, 9), in(1, 9)), Vec3(in(0.2, 2.5), in(0.2, 2.5), in(0.2, 2.5)));
     for (int i = 0; i < 6; ++i) scene.addSphere(Vec3(in(1, 9), in(1, 9), in(1, 9)), in(0.2, 1.2));
     for (int i = 0; i < 4; ++i) scene.addCylinder(Vec3(in(1, 9), in(1, 9), in(2, 8)), in(0.1, 0.8), in(1, 6));
-    const RobotBody body = w % 3 == 2 ? RobotBody::box(Vec3(0.4, 0.3, 0.2)) : RobotBody::sphere(in(0.05, 0.3));
+    const RobotBody body =
+        w % 3 == 2 ? RobotBody::box(Vec3(0.4, 0.3, 0.2)) : RobotBody::sphere(in(0.05, 0.3));
     const auto si = makeSpaceInformation(scene.bounds, scene.world, body);
 
     std::vector<Vec3> hugging;
@@ -490,8 +496,8 @@ TEST(SmoothPath, NeverReturnsACollidingPathOnRandomHuggingPolylines) {
         const SmoothingResult s = smoothPath(raw, method, *scene.world, body, si);
         ++used[s.used];
         const auto check = scene.truth.checkPath(s.path, body);
-        EXPECT_TRUE(check.free) << "world " << w << " path " << k << " " << toString(method) << " -> " << s.used
-                                << ": " << check.describe();
+        EXPECT_TRUE(check.free) << "world " << w << " path " << k << " " << toString(method) << " -> "
+                                << s.used << ": " << check.describe();
         EXPECT_EQ(s.path.front(), raw.front());
         EXPECT_EQ(s.path.back(), raw.back());
       }
@@ -508,11 +514,11 @@ TEST(SmoothPath, NeverReturnsACollidingPathOnRandomHuggingPolylines) {
 // Raw paths from a real planner on random cluttered worlds, smoothed by plan() itself.
 TEST(SmoothPath, PlannedPathsSmoothedByPlanAreFree) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const PlannerRegistry registry = PlannerRegistry::fromFile(writeTestFile(
-      "smoothing_planners.yaml",
-      "planners:\n"
-      "  rrtconnect: {type: ompl::geometric::RRTConnect, params: {range: 1.0}}\n"
-      "  rrtstar_shortcut: {type: ompl::geometric::RRTstar, smooth: shortcut}\n"));
+  const PlannerRegistry registry = PlannerRegistry::fromFile(
+      writeTestFile("smoothing_planners.yaml",
+                    "planners:\n"
+                    "  rrtconnect: {type: ompl::geometric::RRTConnect, params: {range: 1.0}}\n"
+                    "  rrtstar_shortcut: {type: ompl::geometric::RRTstar, smooth: shortcut}\n"));
   std::mt19937 gen(99);
   std::uniform_real_distribution<double> u01(0, 1);
   auto in = [&](double lo, double hi) { return lo + (hi - lo) * u01(gen); };
@@ -521,11 +527,11 @@ TEST(SmoothPath, PlannedPathsSmoothedByPlanAreFree) {
     std::ostringstream yaml;
     yaml << "world:\n  bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n  obstacles:\n";
     for (int i = 0; i < 14; ++i)
-      yaml << "    - {type: box, center: [" << in(2, 8) << ", " << in(1, 9) << ", " << in(1, 9) << "], size: ["
-           << in(0.3, 3) << ", " << in(0.3, 3) << ", " << in(0.3, 3) << "]}\n";
+      yaml << "    - {type: box, center: [" << in(2, 8) << ", " << in(1, 9) << ", " << in(1, 9)
+           << "], size: [" << in(0.3, 3) << ", " << in(0.3, 3) << ", " << in(0.3, 3) << "]}\n";
     for (int i = 0; i < 5; ++i)
-      yaml << "    - {type: cylinder, center: [" << in(2, 8) << ", " << in(1, 9) << ", 5], radius: " << in(0.2, 0.7)
-           << ", height: 10}\n";
+      yaml << "    - {type: cylinder, center: [" << in(2, 8) << ", " << in(1, 9)
+           << ", 5], radius: " << in(0.2, 0.7) << ", height: 10}\n";
     yaml << "robot: {shape: sphere, radius_m: 0.25}\nstart: [0.5, 0.5, 0.5]\ngoal: [9.5, 9.5, 9.5]\n";
     const std::string file = writeTestFile("smoothing_random_" + std::to_string(w) + ".yaml", yaml.str());
     const PlanningProblem problem = loadProblem(file);
@@ -544,7 +550,8 @@ TEST(SmoothPath, PlannedPathsSmoothedByPlanAreFree) {
       ++solved;
       ASSERT_FALSE(r.smoothed_waypoints.empty());
       const auto check = truth.checkPath(r.smoothed_waypoints, problem.robot);
-      EXPECT_TRUE(check.free) << id << " on world " << w << " (" << r.metrics.smoothing << "): " << check.describe();
+      EXPECT_TRUE(check.free) << id << " on world " << w << " (" << r.metrics.smoothing
+                              << "): " << check.describe();
       EXPECT_EQ(r.smoothed_waypoints.front(), r.waypoints.front());
       EXPECT_EQ(r.smoothed_waypoints.back(), r.waypoints.back());
       if (r.waypoints.size() < 3) {
@@ -601,5 +608,6 @@ TEST(ComputeMetrics, DeviationFromAParallelTargetAndRawVersusSmoothedLengths) {
   EXPECT_DOUBLE_EQ(m.smoothed_length_m, 10.0);
   EXPECT_EQ(m.smoothing, "bspline");
   EXPECT_EQ(m.min_clearance_m, std::numeric_limits<double>::infinity()) << "empty world";
-  EXPECT_TRUE(std::isnan(computeMetrics(raw, {smoothed, "none"}, {Vec3::Zero()}, empty, body, 0.1).path_cost));
+  EXPECT_TRUE(
+      std::isnan(computeMetrics(raw, {smoothed, "none"}, {Vec3::Zero()}, empty, body, 0.1).path_cost));
 }

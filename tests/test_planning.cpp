@@ -65,7 +65,7 @@ TEST_P(EveryStockPlanner, SolvesThePrimitiveWorldWithACollisionFreePath) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Planning, EveryStockPlanner,
-                         ::testing::Values("improved_rrtstar", "rrtstar_ellipsoid", "rrtconnect_ellipsoid", "rrtconnect",
+                         ::testing::Values("improved_rrtstar", "astar", "rrtstar_ellipsoid", "rrtconnect_ellipsoid", "rrtconnect",
                                            "rrt", "rrtstar", "rrtstar_uniform", "rrtstar_anytime", "informed_rrtstar",
                                            "sorrtstar", "bitstar", "prmstar", "lazyprmstar", "fmtstar"));
 
@@ -74,7 +74,8 @@ class EveryExampleProblem : public ::testing::TestWithParam<std::string> {};
 TEST_P(EveryExampleProblem, IsSolvedCollisionFreeByTreeAndOptimalPlanners) {
   const std::string file = sourceConfig("problems/" + GetParam());
   const PlanningProblem problem = loadProblem(file);
-  for (const char* planner : {"improved_rrtstar", "rrtconnect", "rrtstar", "bitstar"}) expectSolvedAndFree(planWith(planner, problem), problem, file);
+  for (const char* planner : {"improved_rrtstar", "astar", "rrtconnect", "rrtstar", "bitstar"})
+    expectSolvedAndFree(planWith(planner, problem), problem, file);
 }
 
 INSTANTIATE_TEST_SUITE_P(Planning, EveryExampleProblem,
@@ -83,7 +84,7 @@ INSTANTIATE_TEST_SUITE_P(Planning, EveryExampleProblem,
 
 TEST(Planning, RegistryPlannersCoverEveryConfiguredId) {
   // Keeps the parameter list above honest: a planner added to planners.yaml must be tested.
-  std::vector<std::string> tested = {"improved_rrtstar", "rrtstar_ellipsoid", "rrtconnect_ellipsoid",
+  std::vector<std::string> tested = {"improved_rrtstar", "astar", "rrtstar_ellipsoid", "rrtconnect_ellipsoid",
                                      "rrtconnect", "rrt", "rrtstar", "rrtstar_uniform", "rrtstar_anytime",
                                      "informed_rrtstar", "sorrtstar", "bitstar", "prmstar", "lazyprmstar", "fmtstar"};
   std::sort(tested.begin(), tested.end());

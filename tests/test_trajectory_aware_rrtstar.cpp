@@ -67,16 +67,32 @@ Scene lineScene() {
 }
 const Vec3 kStart(1, 5, 5), kGoal(9, 5, 5);
 
+// A closed box shell around kGoal: a planner runs until its termination condition.
+void sealGoal(Scene& scene) {
+  for (int axis = 0; axis < 3; ++axis)
+    for (double side : {-1.0, 1.0}) {
+      Vec3 c = kGoal, size = Vec3::Constant(1.4);
+      c[axis] += side * 0.6;
+      size[axis] = 0.2;
+      scene.addBox(c, size);
+    }
+}
+
 // An inner sampler replaying (and recording) uniform draws of its own.
 class RecordingSampler : public ob::StateSampler {
  public:
-  explicit RecordingSampler(const ob::StateSpace* space) : StateSampler(space), uniform_(space->allocDefaultStateSampler()) {}
+  explicit RecordingSampler(const ob::StateSpace* space)
+      : StateSampler(space), uniform_(space->allocDefaultStateSampler()) {}
   void sampleUniform(ob::State* state) override {
     uniform_->sampleUniform(state);
     drawn.push_back(toVec3(state));
   }
-  void sampleUniformNear(ob::State* s, const ob::State* n, double d) override { uniform_->sampleUniformNear(s, n, d); }
-  void sampleGaussian(ob::State* s, const ob::State* m, double d) override { uniform_->sampleGaussian(s, m, d); }
+  void sampleUniformNear(ob::State* s, const ob::State* n, double d) override {
+    uniform_->sampleUniformNear(s, n, d);
+  }
+  void sampleGaussian(ob::State* s, const ob::State* m, double d) override {
+    uniform_->sampleGaussian(s, m, d);
+  }
   std::deque<Vec3> drawn;
 
  private:
@@ -166,16 +182,15 @@ Solved solve(const std::string& id, const Scene& scene, const Vec3& start, const
   if (first_solution) objective->setCostThreshold(objective->infiniteCost());
   out.pdef->setOptimizationObjective(objective);
   auto* costs = &out.improving_costs;
-  out.pdef->setIntermediateSolutionCallback(
-      [costs](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
-        costs->push_back(cost.value());
-      });
+  out.pdef->setIntermediateSolutionCallback([costs](const ob::Planner*, const std::vector<const ob::State*>&,
+                                                    const ob::Cost cost) { costs->push_back(cost.value()); });
   ob::Planner& planner = *out.configured.planner;
   planner.setProblemDefinition(out.pdef);
   planner.setup();
   if (!ptc) {
     ptc = ob::timedPlannerTerminationCondition(time_limit_s);
-    if (first_solution) ptc = ob::plannerOrTerminationCondition(*ptc, ob::exactSolnPlannerTerminationCondition(out.pdef));
+    if (first_solution)
+      ptc = ob::plannerOrTerminationCondition(*ptc, ob::exactSolnPlannerTerminationCondition(out.pdef));
   }
   out.status = planner.solve(*ptc);
   if (out.pdef->hasSolution())
@@ -242,8 +257,8 @@ TEST(TrajectoryAwareSampler, RefinedSamplesAreFreeInBoundsAndFartherThanFailSafe
     EXPECT_TRUE(scene.world->isFree(got, body)) << got.transpose();
     EXPECT_GT(scene.truth.clearance(got, body), 0.0) << "the oracle agrees: " << got.transpose();
     EXPECT_GT((got - nearest->point).norm(), settings.fail_safe_distance_m)
-        << "refined sample " << got.transpose() << " too close to the obstacle point " << nearest->point.transpose()
-        << " that triggered it (the paper's condition)";
+        << "refined sample " << got.transpose() << " too close to the obstacle point "
+        << nearest->point.transpose() << " that triggered it (the paper's condition)";
     EXPECT_GT(scene.truth.pointDistance(got), settings.fail_safe_distance_m)
         << "refined sample " << got.transpose() << " within fail_safe of some obstacle";
     const Vec3 center = closestPointOnPath(trajectory, nearest->point);
@@ -280,8 +295,9 @@ TEST(TrajectoryAwareSampler, PassesEverythingThroughInAnEmptyWorldOrWithoutATraj
   const Scene scene = lineScene();
   for (int variant = 0; variant < 2; ++variant) {
     auto inner = std::make_shared<RecordingSampler>(space.get());
-    TrajectoryAwareSampler sampler(space.get(), inner, variant == 0 ? empty : scene.world, RobotBody::sphere(0.2),
-                                   variant == 0 ? Path3{kStart, kGoal} : Path3{}, bounds, TrajectoryAwareSettings{});
+    TrajectoryAwareSampler sampler(space.get(), inner, variant == 0 ? empty : scene.world,
+                                   RobotBody::sphere(0.2), variant == 0 ? Path3{kStart, kGoal} : Path3{},
+                                   bounds, TrajectoryAwareSettings{});
     ob::ScopedState<> state(space);
     for (int i = 0; i < 1000; ++i) {
       sampler.sampleUniform(state.get());
@@ -299,9 +315,12 @@ TEST(TrajectoryAwareRRTstar, ConfiguredParametersAreApplied) {
   PlanningContext context;
   ConfiguredPlanner tuned = registry().makePlanner("tarrt_tuned", si, context);
   EXPECT_EQ(tuned.planner->getName(), "TrajectoryAwareRRTstar");
-  const std::map<std::string, double> expected = {{"trigger_distance_m", 1.5}, {"ball_radius_m", 2.5},
-                                                  {"points_per_attempt", 17},  {"attempts", 3},
-                                                  {"fail_safe_distance_m", 0.5}, {"refine_time_s", 0.25},
+  const std::map<std::string, double> expected = {{"trigger_distance_m", 1.5},
+                                                  {"ball_radius_m", 2.5},
+                                                  {"points_per_attempt", 17},
+                                                  {"attempts", 3},
+                                                  {"fail_safe_distance_m", 0.5},
+                                                  {"refine_time_s", 0.25},
                                                   {"range", 1.5}};
   for (const auto& [name, value] : expected) {
     std::string text;
@@ -312,8 +331,8 @@ TEST(TrajectoryAwareRRTstar, ConfiguredParametersAreApplied) {
   ConfiguredPlanner plain = registry().makePlanner("tarrt", si, context);
   const TrajectoryAwareSettings defaults;
   const std::map<std::string, double> default_values = {
-      {"trigger_distance_m", defaults.trigger_distance_m}, {"ball_radius_m", defaults.ball_radius_m},
-      {"points_per_attempt", defaults.points_per_attempt}, {"attempts", defaults.attempts},
+      {"trigger_distance_m", defaults.trigger_distance_m},     {"ball_radius_m", defaults.ball_radius_m},
+      {"points_per_attempt", defaults.points_per_attempt},     {"attempts", defaults.attempts},
       {"fail_safe_distance_m", defaults.fail_safe_distance_m}, {"refine_time_s", 0.0}};
   for (const auto& [name, value] : default_values) {
     std::string text;
@@ -325,9 +344,10 @@ TEST(TrajectoryAwareRRTstar, ConfiguredParametersAreApplied) {
 
 TEST(TrajectoryAwareRRTstar, UnknownOrOutOfRangeParametersAreRegistryErrors) {
   std::string msg = messageOf<ConfigError>([] {
-    PlannerRegistry::fromFile(writeTestFile("tarrt_bad_param.yaml",
-                                            "planners:\n"
-                                            "  tarrt: {type: mavplan::TrajectoryAwareRRTstar, params: {fail_safe: 0.5}}\n"));
+    PlannerRegistry::fromFile(
+        writeTestFile("tarrt_bad_param.yaml",
+                      "planners:\n"
+                      "  tarrt: {type: mavplan::TrajectoryAwareRRTstar, params: {fail_safe: 0.5}}\n"));
   });
   EXPECT_CONTAINS(msg, "tarrt_bad_param.yaml:2");
   EXPECT_CONTAINS(msg, "unknown parameter 'fail_safe'");
@@ -341,10 +361,10 @@ TEST(TrajectoryAwareRRTstar, UnknownOrOutOfRangeParametersAreRegistryErrors) {
   });
   EXPECT_CONTAINS(msg, "fail_safe_distance_m: value -1 out of range");
   msg = messageOf<ConfigError>([] {
-    PlannerRegistry::fromFile(writeTestFile(
-        "tarrt_bad_count.yaml",
-        "planners:\n"
-        "  tarrt: {type: mavplan::TrajectoryAwareRRTstar, params: {points_per_attempt: 0}}\n"));
+    PlannerRegistry::fromFile(
+        writeTestFile("tarrt_bad_count.yaml",
+                      "planners:\n"
+                      "  tarrt: {type: mavplan::TrajectoryAwareRRTstar, params: {points_per_attempt: 0}}\n"));
   });
   EXPECT_CONTAINS(msg, "points_per_attempt: value 0 out of range");
 }
@@ -359,7 +379,8 @@ TEST(TrajectoryAwareRRTstar, PathsThroughObstaclesNearTheLineAreCollisionFree) {
     for (double x : {2.5, 4.0, 5.5, 7.0})
       yaml << "    - {type: box, center: [" << x << ", " << 5 + jitter(gen) << ", " << 5 + jitter(gen)
            << "], size: [0.3, " << 1.5 + jitter(gen) << ", " << 1.5 + jitter(gen) << "]}\n";
-    yaml << "    - {type: sphere, center: [" << 6.2 + jitter(gen) << ", " << 5 + jitter(gen) << ", 5], radius: 0.5}\n"
+    yaml << "    - {type: sphere, center: [" << 6.2 + jitter(gen) << ", " << 5 + jitter(gen)
+         << ", 5], radius: 0.5}\n"
          << "    - {type: cylinder, center: [" << 3.2 + jitter(gen) << ", 5, 5], radius: 0.3, height: 10}\n"
          << "robot: {shape: sphere, radius_m: 0.25}\nstart: [1, 5, 5]\ngoal: [9, 5, 5]\n";
     const std::string file = writeTestFile("tarrt_line_" + std::to_string(w) + ".yaml", yaml.str());
@@ -411,15 +432,9 @@ TEST(TrajectoryAwareRRTstar, TreeVerticesKeepTheFailSafeDistanceFarMoreOftenThan
   // A forest of posts with wide (> 1 m) corridors between them.
   for (double x : {2.0, 4.0, 6.0, 8.0})
     for (double y : {1.5, 3.5, 6.5, 8.5}) scene.addBox(Vec3(x, y, 5), Vec3(0.5, 0.5, 10));
-  // A closed shell around the goal: unreachable, so neither planner stops early.
-  const Vec3 goal(9, 5, 5);
-  for (int axis = 0; axis < 3; ++axis)
-    for (double side : {-1.0, 1.0}) {
-      Vec3 c = goal, size = Vec3::Constant(1.4);
-      c[axis] += side * 0.6;
-      size[axis] = 0.2;
-      scene.addBox(c, size);
-    }
+  // Unreachable, so neither planner stops early.
+  const Vec3 goal = kGoal;
+  sealGoal(scene);
   const RobotBody body = RobotBody::sphere(0.2);
   const double fail_safe = 0.5;
   auto nearShare = [&](const std::vector<Vec3>& vertices) {
@@ -427,12 +442,15 @@ TEST(TrajectoryAwareRRTstar, TreeVerticesKeepTheFailSafeDistanceFarMoreOftenThan
     for (const Vec3& v : vertices) near += scene.truth.pointDistance(v) < fail_safe ? 1 : 0;
     return static_cast<double>(near) / static_cast<double>(vertices.size());
   };
-  for (const auto& [plain_id, aware_id] : {std::pair{"rrtstar", "tarrt"}, std::pair{"rrtstar_long", "tarrt_long"}}) {
+  for (const auto& [plain_id, aware_id] :
+       {std::pair{"rrtstar", "tarrt"}, std::pair{"rrtstar_long", "tarrt_long"}}) {
     double share_plain = 0, share_aware = 0;
     for (int run = 0; run < 3; ++run) {
       ob::IterationTerminationCondition plain_iterations(3000), aware_iterations(3000);
-      const Solved plain = solve(plain_id, scene, kStart, goal, body, ob::PlannerTerminationCondition(plain_iterations));
-      const Solved aware = solve(aware_id, scene, kStart, goal, body, ob::PlannerTerminationCondition(aware_iterations));
+      const Solved plain =
+          solve(plain_id, scene, kStart, goal, body, ob::PlannerTerminationCondition(plain_iterations));
+      const Solved aware =
+          solve(aware_id, scene, kStart, goal, body, ob::PlannerTerminationCondition(aware_iterations));
       EXPECT_FALSE(plain.pdef->hasExactSolution());
       EXPECT_FALSE(aware.pdef->hasExactSolution());
       EXPECT_GT(aware.refined, 100u);
@@ -440,14 +458,16 @@ TEST(TrajectoryAwareRRTstar, TreeVerticesKeepTheFailSafeDistanceFarMoreOftenThan
       const auto aware_vertices = treeVertices(*aware.configured.planner);
       ASSERT_GT(plain_vertices.size(), 500u);
       ASSERT_GT(aware_vertices.size(), 500u);
-      for (const Vec3& v : aware_vertices) ASSERT_GT(scene.truth.clearance(v, body), 0.0) << "a vertex in collision";
+      for (const Vec3& v : aware_vertices)
+        ASSERT_GT(scene.truth.clearance(v, body), 0.0) << "a vertex in collision";
       share_plain += nearShare(plain_vertices) / 3;
       share_aware += nearShare(aware_vertices) / 3;
     }
     RecordProperty(std::string("near_share_") + plain_id, std::to_string(share_plain));
     RecordProperty(std::string("near_share_") + aware_id, std::to_string(share_aware));
     EXPECT_GT(share_plain, 0.1) << plain_id << ": the world is cluttered enough to tell";
-    EXPECT_LT(share_aware, 0.1 * share_plain) << plain_id << " " << share_plain << ", " << aware_id << " " << share_aware;
+    EXPECT_LT(share_aware, 0.1 * share_plain)
+        << plain_id << " " << share_plain << ", " << aware_id << " " << share_aware;
     if (std::string(aware_id) == "tarrt_long") {
       EXPECT_LT(share_aware, 0.002);
     }
@@ -496,10 +516,11 @@ TEST(TrajectoryAwareRRTstar, SolutionWaypointsKeepTheFailSafeDistanceMoreOftenTh
 }
 
 TEST(TrajectoryAwareRRTstar, RefineTimeKeepsImprovingTheFirstSolution) {
-  const std::string file = writeTestFile("tarrt_refine.yaml",
-                                         "world:\n  bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n  obstacles:\n"
-                                         "    - {type: box, center: [5, 5, 5], size: [0.4, 4, 4]}\n"
-                                         "robot: {shape: sphere, radius_m: 0.2}\nstart: [1, 5, 5]\ngoal: [9, 5, 5]\n");
+  const std::string file =
+      writeTestFile("tarrt_refine.yaml",
+                    "world:\n  bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n  obstacles:\n"
+                    "    - {type: box, center: [5, 5, 5], size: [0.4, 4, 4]}\n"
+                    "robot: {shape: sphere, radius_m: 0.2}\nstart: [1, 5, 5]\ngoal: [9, 5, 5]\n");
   // Through plan(): `termination: time_limit` lets the planner run refine_time_s past its first
   // solution (a lower bound only: a busy machine makes it longer, never shorter).
   const PlanResult r = planWith("tarrt_refine", file, 10.0);
@@ -533,15 +554,18 @@ TEST(TrajectoryAwareRRTstar, RefineTimeKeepsImprovingTheFirstSolution) {
 }
 
 TEST(TrajectoryAwareRRTstar, ClearResetsTheRefinedCount) {
-  const Scene scene = lineScene();
-  Solved s = solve("tarrt", scene, kStart, kGoal, RobotBody::sphere(0.2));
-  ASSERT_EQ(s.status, ob::PlannerStatus::EXACT_SOLUTION);
+  Scene scene = lineScene();
+  sealGoal(scene);  // a fixed number of iterations, each with a ~10% chance of refining
+  ob::IterationTerminationCondition iterations(1000);
+  Solved s = solve("tarrt", scene, kStart, kGoal, RobotBody::sphere(0.2),
+                   ob::PlannerTerminationCondition(iterations));
   EXPECT_GT(s.refined, 0u);
   s.configured.planner->clear();
   EXPECT_EQ(refinedProperty(*s.configured.planner), 0u);
-  // And it refines again on the next query.
+  // And it refines again on the next query (a fresh refining sampler).
   s.configured.planner->setProblemDefinition(s.pdef);
   s.pdef->clearSolutionPaths();
-  EXPECT_EQ(s.configured.planner->solve(ob::timedPlannerTerminationCondition(10.0)), ob::PlannerStatus::EXACT_SOLUTION);
+  ob::IterationTerminationCondition again(1000);
+  s.configured.planner->solve(ob::PlannerTerminationCondition(again));
   EXPECT_GT(refinedProperty(*s.configured.planner), 0u);
 }

@@ -156,13 +156,13 @@ class LatticeSearch {
       if (const Cell c = plus(own, o); lattice_.contains(c))
         candidates.emplace_back((lattice_.centre(c) - p).norm(), c);
     std::sort(candidates.begin(), candidates.end());
-    candidates.insert(candidates.begin(), {0.0, own});
+    candidates.insert(candidates.begin(), {(lattice_.centre(own) - p).norm(), own});  // own voxel first
     for (const auto& [distance, c] : candidates)
       if (nodeFree(c) && (distance < 1e-9 || segmentFree(p, lattice_.centre(c)))) return c;
     return std::nullopt;
   }
 
-  // A* from `start` to `goal` (both free). On Found, path() is the cell sequence.
+  // A* from `start` to `goal` (both free). On Found, centres() gives the path.
   //
   // Edges are validated lazily (as in Lazy Weighted A*): expanding a node relaxes its
   // neighbours with the optimistic step cost without a swept-volume check; the edge to a
@@ -207,9 +207,9 @@ class LatticeSearch {
         return Outcome::Found;
       }
       if (expansions_ >= max_expansions) return Outcome::ExpansionLimit;
-      const std::uint32_t free = freeBlock(c);
+      const std::uint32_t free_bits = freeBlock(c);
       for (int d = 0; d < 26; ++d) {
-        if (mv.cube[d] & ~free) continue;
+        if (mv.cube[d] & ~free_bits) continue;
         const Cell v = plus(c, mv.offset[d]);
         const std::uint64_t vi = lattice_.index(v);
         Node& m = node(vi);
@@ -225,8 +225,6 @@ class LatticeSearch {
     }
     return Outcome::NoPath;
   }
-
-  const std::vector<Cell>& path() const { return path_; }
 
   // Voxel centres along the path. A straight run of equal moves becomes one segment when that
   // segment is itself free by isSegmentFree (geometrically it is the union of its steps'
@@ -276,11 +274,11 @@ class LatticeSearch {
   // allowed move and a free edge becomes c's parent. False (g = inf) when there is none yet.
   bool reparent(const Cell& c, Node& n, std::uint64_t failed) {
     const Moves& mv = moves();
-    const std::uint32_t free = freeBlock(c);
+    const std::uint32_t free_bits = freeBlock(c);
     std::array<std::pair<double, int>, 26> candidates;
     std::size_t count = 0;
     for (int d = 0; d < 26; ++d) {
-      if (mv.cube[d] & ~free) continue;  // the bounding cube is symmetric: same test both ways
+      if (mv.cube[d] & ~free_bits) continue;  // the bounding cube is symmetric: same test both ways
       const std::uint64_t wi = lattice_.index(plus(c, mv.offset[d]));
       const Node& w = node(wi);
       if (wi != failed && (w.flags & kClosed)) candidates[count++] = {w.g + mv.length[d] * lattice_.res, d};
@@ -374,6 +372,7 @@ ob::PlannerStatus AStar::solve(const ob::PlannerTerminationCondition& ptc) {
     return out.str();
   };
   failure_reason_.clear();
+  solution_.reset();
   expansions_ = 0;
   edge_checks_ = 0;
 

@@ -27,7 +27,9 @@ TrajectoryAwareRRTstar::TrajectoryAwareRRTstar(const ompl::base::SpaceInformatio
   addPlannerProgressProperty("refined samples INTEGER", [this] { return std::to_string(refinedSamples()); });
 }
 
-std::uint64_t TrajectoryAwareRRTstar::refinedSamples() const { return refined_->load(std::memory_order_relaxed); }
+std::uint64_t TrajectoryAwareRRTstar::refinedSamples() const {
+  return refined_->load(std::memory_order_relaxed);
+}
 
 void TrajectoryAwareRRTstar::clear() {
   RRTstar::clear();  // drops sampler_, so the next solve() installs a fresh refining sampler
@@ -68,9 +70,10 @@ ompl::base::PlannerStatus TrajectoryAwareRRTstar::solve(const ompl::base::Planne
       // The caller asked for the first solution (mavplan's `termination: first_solution` sets
       // an infinite threshold and also ends the caller's condition at the first exact solution),
       // so there is no time left to refine in: say so rather than ignore the parameter silently.
-      OMPL_WARN("%s: refine_time_s = %g ignored: the caller stops at the first solution "
-                "(use `termination: time_limit` to refine)",
-                getName().c_str(), refine_time_s_);
+      OMPL_WARN(
+          "%s: refine_time_s = %g ignored: the caller stops at the first solution "
+          "(use `termination: time_limit` to refine)",
+          getName().c_str(), refine_time_s_);
     }
   }
   objective->setCostThreshold(configured_threshold);

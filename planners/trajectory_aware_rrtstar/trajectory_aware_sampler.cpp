@@ -7,9 +7,10 @@
 
 namespace mavplan {
 
-TrajectoryAwareSampler::TrajectoryAwareSampler(const ompl::base::StateSpace* space, ompl::base::StateSamplerPtr inner,
-                                               ObstacleQueryPtr obstacles, RobotBody body, Path3 trajectory,
-                                               Aabb bounds, TrajectoryAwareSettings settings,
+TrajectoryAwareSampler::TrajectoryAwareSampler(const ompl::base::StateSpace* space,
+                                               ompl::base::StateSamplerPtr inner, ObstacleQueryPtr obstacles,
+                                               RobotBody body, Path3 trajectory, Aabb bounds,
+                                               TrajectoryAwareSettings settings,
                                                std::shared_ptr<std::atomic<std::uint64_t>> refined_counter)
     : StateSampler(space),
       inner_(std::move(inner)),
@@ -18,7 +19,8 @@ TrajectoryAwareSampler::TrajectoryAwareSampler(const ompl::base::StateSpace* spa
       trajectory_(std::move(trajectory)),
       bounds_(bounds),
       settings_(settings),
-      refined_(refined_counter ? std::move(refined_counter) : std::make_shared<std::atomic<std::uint64_t>>(0)) {}
+      refined_(refined_counter ? std::move(refined_counter)
+                               : std::make_shared<std::atomic<std::uint64_t>>(0)) {}
 
 Vec3 TrajectoryAwareSampler::randomInBall(const Vec3& center, double radius) {
   // Uniform in the ball: a Gaussian direction and a radius ~ U^(1/3).
