@@ -169,6 +169,8 @@ TEST(BSpline, EndpointsAreExactlyTheFirstAndLastControlPoints) {
     EXPECT_EQ(samples.back(), kUneven.back());
   }
   EXPECT_EQ(BSpline(kUneven).sample(0).size(), 2u) << "at least the two end points";
+  // NaN in, NaN out (it used to pick a span past the control points: an out-of-bounds read).
+  EXPECT_FALSE(BSpline(kUneven, 2).at(std::numeric_limits<double>::quiet_NaN()).allFinite());
 }
 
 TEST(BSpline, AStraightControlPolygonGivesAStraightMonotoneCurve) {

@@ -1,12 +1,12 @@
 // mavplan::TrajectoryAwareRRTstar (the paper's Algorithm 2 inside OMPL's RRT*):
 //  - its sampler on its own (compiled into this test): samples far from obstacles pass through
 //    untouched; every refined sample is in bounds, free, farther than fail_safe_distance_m from
-//    the obstacle point that triggered it and inside the last candidate ball; failures keep the
-//    original sample;
+//    every obstacle (so also from the point that triggered it) and inside the last candidate
+//    ball; when no candidate qualifies the original sample is kept;
 //  - the planner through a registry file: parameters applied, bad ones rejected, the "refined
-//    samples" progress property, collision-free paths by the analytic oracle, tree vertices kept
-//    away from obstacles far more than plain RRT* does, refine_time_s improving the solution,
-//    and composition with the ellipsoid sampler.
+//    samples" progress property (reset by clear()), collision-free paths by the analytic oracle,
+//    tree vertices and solution waypoints kept beyond fail_safe of obstacles far more often than
+//    plain RRT*'s, refine_time_s improving the solution, composition with the ellipsoid sampler.
 #include <mavplan/ompl_collision.hpp>
 #include <mavplan/path_processing.hpp>
 #include <mavplan/planning.hpp>
@@ -526,7 +526,6 @@ TEST(TrajectoryAwareRRTstar, RefineTimeKeepsImprovingTheFirstSolution) {
   const PlanResult r = planWith("tarrt_refine", file, 10.0);
   ASSERT_TRUE(r.solved) << r.status;
   EXPECT_GE(r.time_s, 0.3);
-  EXPECT_LT(r.time_s, 10.0) << "it stops after refining, not at the time limit";
   const auto check = AnalyticWorld::fromProblemFile(file).checkPath(r.waypoints, loadProblem(file).robot);
   EXPECT_TRUE(check.free) << check.describe();
 

@@ -29,7 +29,7 @@ BSpline::BSpline(Path3 control_points, int degree) : points_(std::move(control_p
 
 std::size_t BSpline::span(double u) const {
   const std::size_t n = points_.size();
-  if (u >= knots_[n]) return n - 1;
+  if (!(u < knots_[n])) return n - 1;  // also NaN: never an out-of-range span
   // The knot span [knots_[k], knots_[k+1]) holding u, for k in [degree, n - 1].
   auto it = std::upper_bound(knots_.begin() + degree_, knots_.begin() + n + 1, u);
   return static_cast<std::size_t>(it - knots_.begin()) - 1;

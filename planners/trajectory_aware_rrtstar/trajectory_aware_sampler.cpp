@@ -34,6 +34,9 @@ void TrajectoryAwareSampler::sampleUniform(ompl::base::State* state) {
   inner_->sampleUniform(state);
   if (!obstacles_ || trajectory_.empty()) return;
   const Vec3 sample = toVec3(state);
+  // A collision query against a ball of the trigger radius is several times cheaper than a
+  // distance query, and far from obstacles (most samples) it settles the question alone.
+  if (obstacles_->isFree(sample, RobotBody::sphere(settings_.trigger_distance_m))) return;
   const auto obstacle = obstacles_->nearestObstacle(sample);
   if (!obstacle || obstacle->distance_m > settings_.trigger_distance_m) return;
 
@@ -43,12 +46,15 @@ void TrajectoryAwareSampler::sampleUniform(ompl::base::State* state) {
     for (unsigned i = 0; i < settings_.points_per_attempt; ++i) {
       const Vec3 c = randomInBall(center, radius);
       if (!bounds_.contains(c)) continue;
-      if (!obstacles_->isFree(c, body_)) continue;
       // Farther than fail_safe from *every* obstacle, not only from the one that triggered the
       // refinement (the paper's test): next to a wall or in a voxel map, a point beyond fail_safe
-      // of one obstacle point can still touch the next one. Implies the paper's condition.
-      const auto nearest = obstacles_->nearestObstacle(c);
-      if (nearest && nearest->distance_m <= settings_.fail_safe_distance_m) continue;
+      // of one obstacle point can still touch the next one. Implies the paper's condition. One
+      // collision query with a ball of that radius answers it (cheaper than a distance query);
+      // it also covers the body when the body is a sphere no larger than the ball.
+      if (!obstacles_->isFree(c, RobotBody::sphere(settings_.fail_safe_distance_m))) continue;
+      if (!(body_.shape == RobotBody::Shape::Sphere && body_.radius_m <= settings_.fail_safe_distance_m) &&
+          !obstacles_->isFree(c, body_))
+        continue;
       fromVec3(c, state);
       refined_->fetch_add(1, std::memory_order_relaxed);
       return;
