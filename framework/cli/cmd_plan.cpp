@@ -49,7 +49,8 @@ int run(const PlanOptions& o) {
   // Before anything creates an OMPL random generator (planners own one), or the seed is ignored.
   const std::uint64_t seed = o.seed_given ? o.seed : std::random_device{}();
   seedRandom(seed);
-  ompl::msg::setLogLevel(o.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
+  // OMPL warns on every BIT* setup that it renamed itself; errors still show.
+  ompl::msg::setLogLevel(o.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_ERROR);
 
   const std::string planners_file = o.planners_file.empty() ? PlannerRegistry::defaultFile() : o.planners_file;
   try {
