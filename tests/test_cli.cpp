@@ -3,10 +3,10 @@
 
 #include "test_helpers.hpp"
 
-#include <array>
-#include <set>
-#include <cstdio>
 #include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <set>
 
 namespace {
 
@@ -46,13 +46,14 @@ TEST(Cli, PluginsJsonListsEveryStockPlannerAndTheUniformSampler) {
   ASSERT_TRUE(plugins.is_array());
   std::set<std::string> types;
   for (const auto& p : plugins) {
-    for (const char* key : {"kind", "type", "library", "description", "params"}) EXPECT_TRUE(p.contains(key)) << key;
+    for (const char* key : {"kind", "type", "library", "description", "params"})
+      EXPECT_TRUE(p.contains(key)) << key;
     types.insert(p["type"].get<std::string>());
   }
-  for (const char* t : {"ompl::geometric::RRTstar", "ompl::geometric::InformedRRTstar", "ompl::geometric::RRTConnect",
-                        "ompl::geometric::RRT", "ompl::geometric::BITstar", "ompl::geometric::PRMstar",
-                        "ompl::geometric::LazyPRMstar", "ompl::geometric::SORRTstar", "ompl::geometric::FMT",
-                        "mavplan::UniformSampler"})
+  for (const char* t : {"ompl::geometric::RRTstar", "ompl::geometric::InformedRRTstar",
+                        "ompl::geometric::RRTConnect", "ompl::geometric::RRT", "ompl::geometric::BITstar",
+                        "ompl::geometric::PRMstar", "ompl::geometric::LazyPRMstar",
+                        "ompl::geometric::SORRTstar", "ompl::geometric::FMT", "mavplan::UniformSampler"})
     EXPECT_TRUE(types.count(t)) << t;
   // Planner parameters are read from OMPL's ParamSet, with defaults.
   for (const auto& p : plugins)
@@ -119,7 +120,7 @@ TEST(Cli, PluginsCheckReportsWhatIsWrong) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_CONTAINS(bad.out, "not found");
   const CliRun good = runCli("plugins --check " + std::string(MAVPLAN_BINARY_DIR) +
-                           "/lib/mavplan/plugins/libmavplan_uniform_sampler.so");
+                             "/lib/mavplan/plugins/libmavplan_uniform_sampler.so");
   EXPECT_EQ(good.status, 0) << good.out;
   EXPECT_CONTAINS(good.out, "mavplan::UniformSampler");
 }

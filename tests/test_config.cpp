@@ -76,7 +76,9 @@ TEST(Config, OutOfRangeNamesAcceptedRange) {
 TEST(Config, MissingKeyAndBadChoice) {
   const ConfigNode root = ConfigNode::parse(kText, "problem.yaml");
   EXPECT_NE(errorOf([&] { root.required("goal"); }).find("missing required key 'goal'"), std::string::npos);
-  const std::string msg = errorOf([&] { root.required("robot").required("shape").asChoice({"box", "capsule"}); });
+  const std::string msg = errorOf([&] {
+    root.required("robot").required("shape").asChoice({"box", "capsule"});
+  });
   EXPECT_NE(msg.find("unknown value 'sphere'; accepted: box, capsule"), std::string::npos) << msg;
 }
 
@@ -108,5 +110,6 @@ TEST(Config, ListElementsCarryTheirIndexInTheKeyPath) {
   const auto elements = root.required("obstacles").elements();
   ASSERT_EQ(elements.size(), 2u);
   const std::string msg = errorOf([&] { elements[1].required("radius").asDouble(); });
-  EXPECT_NE(msg.find("w.yaml:3:14: obstacles[1].radius: expected a number, got 'oops'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("w.yaml:3:14: obstacles[1].radius: expected a number, got 'oops'"), std::string::npos)
+      << msg;
 }

@@ -22,7 +22,8 @@ class FakeDrone : public DroneInterface {
   // Runs inside the hook of that name (before it returns), if set.
   std::function<void()> in_arm, in_takeoff, in_land, in_emergency, in_velocity;
 
-  int arm_calls = 0, disarm_calls = 0, takeoff_calls = 0, land_calls = 0, emergency_calls = 0, velocity_calls = 0;
+  int arm_calls = 0, disarm_calls = 0, takeoff_calls = 0, land_calls = 0, emergency_calls = 0,
+      velocity_calls = 0;
   double last_altitude_m = 0.0;
   std::vector<VelocityCommand> commands;
 
@@ -65,14 +66,20 @@ class FakeDrone : public DroneInterface {
 // Brings a fresh drone into `target` through legal transitions.
 void driveTo(FakeDrone& drone, PlatformState target) {
   switch (target) {
-    case PlatformState::Disarmed: break;
-    case PlatformState::Landed: ASSERT_TRUE(drone.arm()); break;
+    case PlatformState::Disarmed:
+      break;
+    case PlatformState::Landed:
+      ASSERT_TRUE(drone.arm());
+      break;
     case PlatformState::Flying:
       ASSERT_TRUE(drone.arm());
       ASSERT_TRUE(drone.takeOff(2.0));
       break;
-    case PlatformState::Emergency: drone.emergencyStop(); break;
-    default: FAIL() << "driveTo(" << mavplan::toString(target) << ") is not a resting state";
+    case PlatformState::Emergency:
+      drone.emergencyStop();
+      break;
+    default:
+      FAIL() << "driveTo(" << mavplan::toString(target) << ") is not a resting state";
   }
   ASSERT_EQ(drone.state(), target);
 }
@@ -125,8 +132,8 @@ TEST(Drone, IntermediateStatesAreVisibleToHooks) {
   drone.in_land = [&] { seen.push_back(drone.state()); };
   driveTo(drone, PlatformState::Flying);
   ASSERT_TRUE(drone.land());
-  EXPECT_EQ(seen,
-            (std::vector<PlatformState>{PlatformState::Disarmed, PlatformState::TakingOff, PlatformState::Landing}));
+  EXPECT_EQ(seen, (std::vector<PlatformState>{PlatformState::Disarmed, PlatformState::TakingOff,
+                                              PlatformState::Landing}));
 }
 
 // Every transition that is not allowed from a state is refused without calling the backend.
@@ -398,8 +405,8 @@ TEST(Drone, HooksCanPublishAndCallbacksCanReadState) {
   driveTo(drone, PlatformState::Flying);
   ASSERT_TRUE(drone.land());
   drone.emergencyStop();
-  EXPECT_EQ(seen,
-            (std::vector<PlatformState>{PlatformState::TakingOff, PlatformState::Landing, PlatformState::Emergency}));
+  EXPECT_EQ(seen, (std::vector<PlatformState>{PlatformState::TakingOff, PlatformState::Landing,
+                                              PlatformState::Emergency}));
 }
 
 }  // namespace

@@ -31,9 +31,12 @@ std::string messageOf(F&& f) {
   return "";
 }
 
-inline std::string sourceConfig(const std::string& rel) { return std::string(MAVPLAN_SOURCE_DIR) + "/config/" + rel; }
+inline std::string sourceConfig(const std::string& rel) {
+  return std::string(MAVPLAN_SOURCE_DIR) + "/config/" + rel;
+}
 
 }  // namespace mavplan::test
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "missing '" << (needle) << "' in: " << (haystack)
+#define EXPECT_CONTAINS(haystack, needle)                          \
+  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) \
+      << "missing '" << (needle) << "' in: " << (haystack)

@@ -21,8 +21,8 @@ using mavplan::ParamValue;
 class GoodSamplerParams : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    library_ =
-        mavplan::PluginLibrary::open((std::filesystem::path(MAVPLAN_TEST_PLUGIN_DIR) / "libtest_good.so").string());
+    library_ = mavplan::PluginLibrary::open(
+        (std::filesystem::path(MAVPLAN_TEST_PLUGIN_DIR) / "libtest_good.so").string());
   }
   static void TearDownTestSuite() { library_.reset(); }
 
@@ -51,7 +51,8 @@ class GoodSamplerParams : public ::testing::Test {
       EXPECT_FALSE(message->empty());
       return *message;
     }
-    ADD_FAILURE() << name << " = '" << text << "' accepted as " << mavplan::toString(std::get<ParamValue>(result));
+    ADD_FAILURE() << name << " = '" << text << "' accepted as "
+                  << mavplan::toString(std::get<ParamValue>(result));
     return "";
   }
 
@@ -60,7 +61,9 @@ class GoodSamplerParams : public ::testing::Test {
 
 mavplan::PluginLibraryPtr GoodSamplerParams::library_;
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 TEST_F(GoodSamplerParams, DefaultsCoverEveryDeclaredParameter) {
   const mavplan::ParamValues values = mavplan::defaultParamValues(specs());
@@ -193,7 +196,8 @@ TEST(ParamSpec, OneSidedRanges) {
 }
 
 TEST(ParamSpec, UnboundedNumbersAcceptNegatives) {
-  EXPECT_EQ(std::get<ParamValue>(mavplan::parseParamValue(makeSpec(ParamType::Double, "0"), "-2.5")), ParamValue{-2.5});
+  EXPECT_EQ(std::get<ParamValue>(mavplan::parseParamValue(makeSpec(ParamType::Double, "0"), "-2.5")),
+            ParamValue{-2.5});
   EXPECT_EQ(std::get<ParamValue>(mavplan::parseParamValue(makeSpec(ParamType::Int, "0"), "-7")),
             ParamValue{std::int64_t{-7}});
 }

@@ -31,7 +31,8 @@ PlanResult planWith(const std::string& planner, const PlanningProblem& problem, 
 
 // The solution starts at the start, ends at the goal and is free by the analytic oracle,
 // sampled every millimetre.
-void expectSolvedAndFree(const PlanResult& r, const PlanningProblem& problem, const std::string& problem_file) {
+void expectSolvedAndFree(const PlanResult& r, const PlanningProblem& problem,
+                         const std::string& problem_file) {
   ASSERT_TRUE(r.solved) << r.planner_id << " on " << problem_file << ": " << r.status;
   ASSERT_TRUE(r.exact);
   ASSERT_GE(r.waypoints.size(), 2u);
@@ -65,8 +66,9 @@ TEST_P(EveryStockPlanner, SolvesThePrimitiveWorldWithACollisionFreePath) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Planning, EveryStockPlanner,
-                         ::testing::Values("improved_rrtstar", "astar", "rrtstar_ellipsoid", "rrtconnect_ellipsoid", "rrtconnect",
-                                           "rrt", "rrtstar", "rrtstar_uniform", "rrtstar_anytime", "informed_rrtstar",
+                         ::testing::Values("improved_rrtstar", "astar", "rrtstar_ellipsoid",
+                                           "rrtconnect_ellipsoid", "rrtconnect", "rrt", "rrtstar",
+                                           "rrtstar_uniform", "rrtstar_anytime", "informed_rrtstar",
                                            "sorrtstar", "bitstar", "prmstar", "lazyprmstar", "fmtstar"));
 
 class EveryExampleProblem : public ::testing::TestWithParam<std::string> {};
@@ -84,9 +86,21 @@ INSTANTIATE_TEST_SUITE_P(Planning, EveryExampleProblem,
 
 TEST(Planning, RegistryPlannersCoverEveryConfiguredId) {
   // Keeps the parameter list above honest: a planner added to planners.yaml must be tested.
-  std::vector<std::string> tested = {"improved_rrtstar", "astar", "rrtstar_ellipsoid", "rrtconnect_ellipsoid",
-                                     "rrtconnect", "rrt", "rrtstar", "rrtstar_uniform", "rrtstar_anytime",
-                                     "informed_rrtstar", "sorrtstar", "bitstar", "prmstar", "lazyprmstar", "fmtstar"};
+  std::vector<std::string> tested = {"improved_rrtstar",
+                                     "astar",
+                                     "rrtstar_ellipsoid",
+                                     "rrtconnect_ellipsoid",
+                                     "rrtconnect",
+                                     "rrt",
+                                     "rrtstar",
+                                     "rrtstar_uniform",
+                                     "rrtstar_anytime",
+                                     "informed_rrtstar",
+                                     "sorrtstar",
+                                     "bitstar",
+                                     "prmstar",
+                                     "lazyprmstar",
+                                     "fmtstar"};
   std::sort(tested.begin(), tested.end());
   auto ids = registry().plannerIds();
   std::sort(ids.begin(), ids.end());
@@ -137,7 +151,8 @@ TEST(Planning, UnreachableGoalEndsAtTheTimeLimitUnsolved) {
     EXPECT_FALSE(r.exact) << planner;
     // Whatever OMPL returns (an approximate path or nothing) must still be collision-free.
     if (!r.waypoints.empty()) {
-      const auto check = mavplan::test::AnalyticWorld::fromProblemFile(file).checkPath(r.waypoints, problem.robot);
+      const auto check =
+          mavplan::test::AnalyticWorld::fromProblemFile(file).checkPath(r.waypoints, problem.robot);
       EXPECT_TRUE(check.free) << planner << ": " << check.describe();
     }
   }

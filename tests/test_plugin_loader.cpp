@@ -164,12 +164,14 @@ TEST(PluginLibrary, FileNotFound) {
 TEST(PluginLibrary, DirectoryIsNotALibraryFile) {
   const fs::path dir = freshDir("directory") / "libtest_dir.so";
   fs::create_directories(dir);
-  const std::string message = messageOf<mavplan::PluginFileNotFoundError>([&] { PluginLibrary::open(dir.string()); });
+  const std::string message =
+      messageOf<mavplan::PluginFileNotFoundError>([&] { PluginLibrary::open(dir.string()); });
   EXPECT_CONTAINS(message, dir.string());
 }
 
 TEST(PluginLibrary, NotAPlugin) {
-  const std::string message = messageOf<mavplan::NotAPluginError>([] { PluginLibrary::open(kNotAPlugin.string()); });
+  const std::string message =
+      messageOf<mavplan::NotAPluginError>([] { PluginLibrary::open(kNotAPlugin.string()); });
   EXPECT_CONTAINS(message, kNotAPlugin.string());
   EXPECT_CONTAINS(message, "mavplan_plugin_abi");  // what is missing
 }
@@ -184,7 +186,8 @@ TEST(PluginLibrary, UndefinedSymbolIsNamed) {
 TEST(PluginLibrary, FileThatIsNotElfCannotBeOpened) {
   const fs::path garbage = freshDir("garbage") / "libtest_garbage.so";
   std::ofstream(garbage) << "this is not a shared library\n";
-  const std::string message = messageOf<mavplan::PluginOpenError>([&] { PluginLibrary::open(garbage.string()); });
+  const std::string message =
+      messageOf<mavplan::PluginOpenError>([&] { PluginLibrary::open(garbage.string()); });
   EXPECT_CONTAINS(message, garbage.string());
 }
 
@@ -231,8 +234,8 @@ TEST(PluginLibrary, FailedOpenDoesNotLeaveTheLibraryLoaded) {
 
 // Every loader error is a PluginError, so callers can catch them all at once.
 TEST(PluginLibrary, ErrorsShareABaseClass) {
-  for (const fs::path& path :
-       {kNotAPlugin, kWrongAbi, kWrongOmpl, kUndefinedSymbol, kDupInside, kPluginDir / "libtest_missing.so"}) {
+  for (const fs::path& path : {kNotAPlugin, kWrongAbi, kWrongOmpl, kUndefinedSymbol, kDupInside,
+                               kPluginDir / "libtest_missing.so"}) {
     SCOPED_TRACE(path.string());
     EXPECT_THROW(PluginLibrary::open(path.string()), mavplan::PluginError);
   }
@@ -258,7 +261,8 @@ TEST(PluginCatalog, DuplicateTypeThroughAddNamesBoth) {
   EXPECT_CONTAINS(message, (kDup1 / "libtest_duplicate_a.so").string());
   EXPECT_CONTAINS(message, b.string());
   // The refused library added nothing, not even its types that were not duplicates.
-  EXPECT_EQ(catalog.types(PluginKind::Sampler), (std::vector<std::string>{"test::DupSampler", "test::OnlyInA"}));
+  EXPECT_EQ(catalog.types(PluginKind::Sampler),
+            (std::vector<std::string>{"test::DupSampler", "test::OnlyInA"}));
 }
 
 TEST(PluginCatalog, AddThrowsTheLibrarysOwnError) {
@@ -276,14 +280,16 @@ TEST(PluginCatalog, BadLibrariesAreRecordedAndGoodOnesStillOffered) {
   EXPECT_EQ(catalog.types(PluginKind::Planner), std::vector<std::string>{"test::GoodPlanner"});
   EXPECT_TRUE(catalog.types(PluginKind::Map).empty());
   EXPECT_EQ(failedFiles(catalog),
-            (std::vector<std::string>{"libtest_not_a_plugin.so", "libtest_undefined_symbol.so", "libtest_wrong_abi.so",
-                                      "libtest_wrong_cxx11_abi.so", "libtest_wrong_ompl.so"}));
+            (std::vector<std::string>{"libtest_not_a_plugin.so", "libtest_undefined_symbol.so",
+                                      "libtest_wrong_abi.so", "libtest_wrong_cxx11_abi.so",
+                                      "libtest_wrong_ompl.so"}));
   for (const auto& failure : catalog.failures()) {
     EXPECT_NE(failure.error.find(failure.path), std::string::npos) << failure.error;
   }
   // Subdirectories are not searched.
   for (const auto& entry : catalog.entries())
-    EXPECT_EQ(canonical(fs::path(entry.library->path()).parent_path().string()), canonical(kPluginDir.string()));
+    EXPECT_EQ(canonical(fs::path(entry.library->path()).parent_path().string()),
+              canonical(kPluginDir.string()));
 }
 
 TEST(PluginCatalog, LibraryWithInternalDuplicateIsRecordedNotThrown) {
@@ -334,23 +340,24 @@ TEST(PluginCatalog, FirstDirectoryWinsForTheSameFileName) {
 
 TEST(PluginCatalog, UnknownTypeListsKnownTypesAndFailures) {
   PluginCatalog catalog({kPluginDir.string()});
-  const std::string message =
-      messageOf<mavplan::UnknownPluginTypeError>([&] { catalog.find(PluginKind::Sampler, "test::NoSuchSampler"); });
+  const std::string message = messageOf<mavplan::UnknownPluginTypeError>(
+      [&] { catalog.find(PluginKind::Sampler, "test::NoSuchSampler"); });
   EXPECT_CONTAINS(message, "test::NoSuchSampler");
   EXPECT_CONTAINS(message, "test::GoodSampler");
-  EXPECT_EQ(message.find("test::GoodPlanner"), std::string::npos) << "lists types of another kind: " << message;
+  EXPECT_EQ(message.find("test::GoodPlanner"), std::string::npos)
+      << "lists types of another kind: " << message;
   // The type may live in a library that failed to load: those are named too.
   EXPECT_CONTAINS(message, kWrongAbi.filename().string());
 
-  const std::string planner_message =
-      messageOf<mavplan::UnknownPluginTypeError>([&] { catalog.find(PluginKind::Planner, "test::NoSuchPlanner"); });
+  const std::string planner_message = messageOf<mavplan::UnknownPluginTypeError>(
+      [&] { catalog.find(PluginKind::Planner, "test::NoSuchPlanner"); });
   EXPECT_CONTAINS(planner_message, "test::GoodPlanner");
 }
 
 TEST(PluginCatalog, TypeOfAnotherKindIsUnknown) {
   PluginCatalog catalog({kPluginDir.string()});
-  const std::string message =
-      messageOf<mavplan::UnknownPluginTypeError>([&] { catalog.find(PluginKind::Planner, "test::GoodSampler"); });
+  const std::string message = messageOf<mavplan::UnknownPluginTypeError>(
+      [&] { catalog.find(PluginKind::Planner, "test::GoodSampler"); });
   EXPECT_CONTAINS(message, "test::GoodSampler");
   EXPECT_CONTAINS(message, "sampler");
 }
@@ -360,8 +367,8 @@ TEST(PluginCatalog, UnknownTypeInEmptyCatalogNamesTheSearchedDirectories) {
   PluginCatalog catalog({dir.string()});
   EXPECT_TRUE(catalog.entries().empty());
   EXPECT_EQ(catalog.searchedDirectories(), std::vector<std::string>{dir.string()});
-  const std::string message =
-      messageOf<mavplan::UnknownPluginTypeError>([&] { catalog.find(PluginKind::Sampler, "test::GoodSampler"); });
+  const std::string message = messageOf<mavplan::UnknownPluginTypeError>(
+      [&] { catalog.find(PluginKind::Sampler, "test::GoodSampler"); });
   EXPECT_CONTAINS(message, dir.string());
 }
 
@@ -379,7 +386,8 @@ TEST(PluginCatalog, SearchPathOrder) {
   EXPECT_EQ(path[3], env2.string());
   for (const auto& dir : path) EXPECT_FALSE(dir.empty());
   const std::string fallback = PluginCatalog::defaultPluginDir();
-  EXPECT_EQ(canonical(fallback), canonical((fs::path(MAVPLAN_BINARY_DIR) / "lib" / "mavplan" / "plugins").string()));
+  EXPECT_EQ(canonical(fallback),
+            canonical((fs::path(MAVPLAN_BINARY_DIR) / "lib" / "mavplan" / "plugins").string()));
   if (path.size() > 4) {
     ASSERT_EQ(path.size(), 5u);
     EXPECT_EQ(path[4], fallback);
@@ -446,7 +454,8 @@ TEST(PluginLifetime, PlannerKeepsItsLibraryLoaded) {
 
   // The planner's code lives in the library: run it with no catalog left.
   auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
-  ompl::base::ScopedState<ompl::base::RealVectorStateSpace> start(si->getStateSpace()), goal(si->getStateSpace());
+  ompl::base::ScopedState<ompl::base::RealVectorStateSpace> start(si->getStateSpace()),
+      goal(si->getStateSpace());
   start[0] = start[1] = start[2] = 0.1;
   goal[0] = goal[1] = goal[2] = 0.9;
   pdef->setStartAndGoalStates(start, goal);

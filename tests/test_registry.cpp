@@ -25,8 +25,8 @@ std::string registryError(const std::string& name, const std::string& text) {
 
 TEST(Registry, DefaultFileListsEveryStockPlanner) {
   const PlannerRegistry registry = PlannerRegistry::fromFile(mavplan::test::sourceConfig("planners.yaml"));
-  for (const char* id : {"rrtconnect", "rrt", "rrtstar", "informed_rrtstar", "sorrtstar", "bitstar", "prmstar",
-                         "lazyprmstar", "fmtstar", "rrtstar_uniform"})
+  for (const char* id : {"rrtconnect", "rrt", "rrtstar", "informed_rrtstar", "sorrtstar", "bitstar",
+                         "prmstar", "lazyprmstar", "fmtstar", "rrtstar_uniform"})
     EXPECT_NO_THROW(registry.planner(id)) << id;
   EXPECT_EQ(registry.defaultPlannerId(), "rrtconnect");
   EXPECT_EQ(registry.planner("rrtstar_uniform").sampler_id, "uniform");
@@ -34,11 +34,12 @@ TEST(Registry, DefaultFileListsEveryStockPlanner) {
 }
 
 TEST(Registry, OneTypeRunsAsSeveralDifferentlyTunedInstances) {
-  const PlannerRegistry registry = registryFrom("two_instances.yaml",
-                                                "planners:\n"
-                                                "  short: {type: ompl::geometric::RRTstar, params: {range: 0.5}}\n"
-                                                "  long:  {type: ompl::geometric::RRTstar, params: {range: 2.5, "
-                                                "delay_collision_checking: false}}\n");
+  const PlannerRegistry registry =
+      registryFrom("two_instances.yaml",
+                   "planners:\n"
+                   "  short: {type: ompl::geometric::RRTstar, params: {range: 0.5}}\n"
+                   "  long:  {type: ompl::geometric::RRTstar, params: {range: 2.5, "
+                   "delay_collision_checking: false}}\n");
   auto world = std::make_shared<FclWorld>(0.1);
   auto si = makeSpaceInformation(Aabb{Vec3::Zero(), Vec3::Constant(10)}, world, RobotBody::sphere(0.2));
   std::string value;
@@ -58,7 +59,8 @@ TEST(Registry, UnknownKeyInAnInstanceIsAnError) {
                                         "  rrtstar:\n"
                                         "    type: ompl::geometric::RRTstar\n"
                                         "    prams: {range: 1.0}\n");
-  EXPECT_CONTAINS(msg, "bad_key.yaml:4:5: planners.rrtstar.prams: unknown key; accepted: type, sampler, params");
+  EXPECT_CONTAINS(msg,
+                  "bad_key.yaml:4:5: planners.rrtstar.prams: unknown key; accepted: type, sampler, params");
 }
 
 TEST(Registry, UnknownPlannerParameterListsTheValidOnes) {
@@ -82,9 +84,10 @@ TEST(Registry, WrongTypeAndOutOfRangeParameterValues) {
                       "planners:\n"
                       "  rrt: {type: ompl::geometric::RRT, params: {goal_bias: 1.5}}\n");
   EXPECT_CONTAINS(msg, "goal_bias: value 1.5 out of range; accepted: [0, 1]");
-  msg = registryError("bad_bool.yaml",
-                      "planners:\n"
-                      "  rrtstar: {type: ompl::geometric::RRTstar, params: {delay_collision_checking: maybe}}\n");
+  msg = registryError(
+      "bad_bool.yaml",
+      "planners:\n"
+      "  rrtstar: {type: ompl::geometric::RRTstar, params: {delay_collision_checking: maybe}}\n");
   EXPECT_CONTAINS(msg, "unknown value 'maybe'");
 }
 
@@ -93,7 +96,8 @@ TEST(Registry, UnknownTypeListsKnownTypes) {
   EXPECT_CONTAINS(msg, "bad_type.yaml:2:");
   EXPECT_CONTAINS(msg, "unknown planner type 'ompl::geometric::RRTstr'");
   EXPECT_CONTAINS(msg, "ompl::geometric::RRTstar");
-  const std::string kind = registryError("wrong_kind.yaml", "planners:\n  x: {type: mavplan::UniformSampler}\n");
+  const std::string kind =
+      registryError("wrong_kind.yaml", "planners:\n  x: {type: mavplan::UniformSampler}\n");
   EXPECT_CONTAINS(kind, "is a sampler");
   EXPECT_CONTAINS(kind, "not a planner");
 }
@@ -103,7 +107,8 @@ TEST(Registry, UnknownIdsListTheValidIds) {
                                   "samplers:\n  uniform: {type: mavplan::UniformSampler}\n"
                                   "planners:\n  r: {type: ompl::geometric::RRTstar, sampler: ellipse}\n");
   EXPECT_CONTAINS(msg, "unknown sampler id 'ellipse'; valid: uniform");
-  msg = registryError("bad_default.yaml", "default_planner: nope\nplanners:\n  r: {type: ompl::geometric::RRT}\n");
+  msg = registryError("bad_default.yaml",
+                      "default_planner: nope\nplanners:\n  r: {type: ompl::geometric::RRT}\n");
   EXPECT_CONTAINS(msg, "bad_default.yaml:1:18: default_planner: unknown planner id 'nope'; valid: r");
   const PlannerRegistry registry = registryFrom("ids.yaml",
                                                 "planners:\n  a: {type: ompl::geometric::RRT}\n"
@@ -116,33 +121,38 @@ TEST(Registry, UnknownIdsListTheValidIds) {
 TEST(Registry, MissingFileAndBadTermination) {
   EXPECT_CONTAINS(messageOf<ConfigError>([] { PlannerRegistry::fromFile("/nonexistent/planners.yaml"); }),
                   "/nonexistent/planners.yaml: file not found");
-  EXPECT_CONTAINS(registryError("bad_term.yaml", "planners:\n  r: {type: ompl::geometric::RRT, termination: never}\n"),
-                  "unknown value 'never'; accepted: first_solution, time_limit");
+  EXPECT_CONTAINS(
+      registryError("bad_term.yaml", "planners:\n  r: {type: ompl::geometric::RRT, termination: never}\n"),
+      "unknown value 'never'; accepted: first_solution, time_limit");
   EXPECT_CONTAINS(registryError("no_planners.yaml", "samplers: {}\n"), "missing required key 'planners'");
 }
 
 TEST(Registry, SamplerParametersAreValidatedAgainstTheirDeclaration) {
   // The uniform sampler declares no parameters: any key is unknown.
-  const std::string msg = registryError("sampler_param.yaml",
-                                        "samplers:\n  u: {type: mavplan::UniformSampler, params: {sigma: 1}}\n"
-                                        "planners:\n  r: {type: ompl::geometric::RRT}\n");
+  const std::string msg =
+      registryError("sampler_param.yaml",
+                    "samplers:\n  u: {type: mavplan::UniformSampler, params: {sigma: 1}}\n"
+                    "planners:\n  r: {type: ompl::geometric::RRT}\n");
   EXPECT_CONTAINS(msg, "samplers.u.params.sigma: unknown key");
 }
 
 TEST(Registry, PairingASamplerWithAPlannerThatIgnoresItIsAnError) {
   // OMPL's informed planners draw from their own informed sampler, never the space's.
   for (const char* type : {"ompl::geometric::InformedRRTstar", "ompl::geometric::BITstar"}) {
-    const std::string msg = registryError("ignored_sampler.yaml", std::string("samplers:\n  u: {type: mavplan::UniformSampler}\n"
-                                                                              "planners:\n  p: {type: ") +
-                                                                      type + ", sampler: u}\n");
+    const std::string msg =
+        registryError("ignored_sampler.yaml", std::string("samplers:\n  u: {type: mavplan::UniformSampler}\n"
+                                                          "planners:\n  p: {type: ") +
+                                                  type + ", sampler: u}\n");
     EXPECT_CONTAINS(msg, "ignored_sampler.yaml:4:");
     EXPECT_CONTAINS(msg, "never draws from sampler 'u'");
   }
   // RRT* with informed sampling switched on too; without it the pairing is fine.
-  EXPECT_CONTAINS(registryError("ignored_sampler2.yaml",
-                                "samplers:\n  u: {type: mavplan::UniformSampler}\nplanners:\n"
-                                "  p: {type: ompl::geometric::RRTstar, sampler: u, params: {informed_sampling: true}}\n"),
-                  "never draws from sampler");
-  EXPECT_NO_THROW(registryFrom("used_sampler.yaml", "samplers:\n  u: {type: mavplan::UniformSampler}\nplanners:\n"
-                                                    "  p: {type: ompl::geometric::RRTstar, sampler: u}\n"));
+  EXPECT_CONTAINS(
+      registryError("ignored_sampler2.yaml",
+                    "samplers:\n  u: {type: mavplan::UniformSampler}\nplanners:\n"
+                    "  p: {type: ompl::geometric::RRTstar, sampler: u, params: {informed_sampling: true}}\n"),
+      "never draws from sampler");
+  EXPECT_NO_THROW(registryFrom("used_sampler.yaml",
+                               "samplers:\n  u: {type: mavplan::UniformSampler}\nplanners:\n"
+                               "  p: {type: ompl::geometric::RRTstar, sampler: u}\n"));
 }

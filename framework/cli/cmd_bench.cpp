@@ -86,7 +86,8 @@ std::vector<std::string> expandProblems(const ConfigNode& list) {
 
 BenchSpec loadSpec(const std::string& path) {
   const ConfigNode root = ConfigNode::loadFile(path);
-  root.allowOnly({"name", "kind", "planners_file", "planners", "reference", "problems", "runs", "time_limit_s", "seed"});
+  root.allowOnly(
+      {"name", "kind", "planners_file", "planners", "reference", "problems", "runs", "time_limit_s", "seed"});
   BenchSpec spec;
   spec.name = root.getString("name", fs::path(path).stem().string());
   if (auto kind = root.optional("kind")) kind->asChoice({"planning"});
@@ -127,11 +128,11 @@ void writeCsv(const std::string& path, const std::vector<RunRow>& rows) {
   out << std::setprecision(9);
   for (const auto& r : rows) {
     const PlanResult& p = r.result;
-    out << csvEscape(r.problem) << "," << r.planner << "," << p.planner_type << "," << r.run << "," << p.solved << ","
-        << csvEscape(p.status) << "," << p.time_s << "," << p.length_m << "," << p.metrics.smoothed_length_m << ","
-        << p.metrics.smoothing << "," << p.metrics.path_cost << "," << p.metrics.min_clearance_m << ","
-        << p.metrics.mean_deviation_m << "," << p.metrics.max_deviation_m << "," << p.waypoints.size() << ","
-        << p.sampler_id << "," << p.sampler_samples << "\n";
+    out << csvEscape(r.problem) << "," << r.planner << "," << p.planner_type << "," << r.run << ","
+        << p.solved << "," << csvEscape(p.status) << "," << p.time_s << "," << p.length_m << ","
+        << p.metrics.smoothed_length_m << "," << p.metrics.smoothing << "," << p.metrics.path_cost << ","
+        << p.metrics.min_clearance_m << "," << p.metrics.mean_deviation_m << "," << p.metrics.max_deviation_m
+        << "," << p.waypoints.size() << "," << p.sampler_id << "," << p.sampler_samples << "\n";
   }
 }
 
@@ -147,17 +148,20 @@ void writeSummary(const std::string& path, const BenchSpec& spec, const std::vec
   // Reference smoothed length per problem: the reference planner's median over its solved runs.
   std::map<std::string, std::vector<double>> ref_lengths;
   for (const auto& r : rows)
-    if (r.planner == spec.reference && r.result.solved) ref_lengths[r.problem].push_back(r.result.metrics.smoothed_length_m);
+    if (r.planner == spec.reference && r.result.solved)
+      ref_lengths[r.problem].push_back(r.result.metrics.smoothed_length_m);
   std::map<std::string, double> ref_median;
   for (auto& [problem, v] : ref_lengths) ref_median[problem] = quantile(v, 0.5);
 
   std::ofstream out(path);
   out << "# " << spec.name << "\n\n";
   out << "Command: `" << command << "`  \n";
-  out << "Runs: " << rows.size() << (complete ? "" : " (interrupted: partial results)") << " in " << fmt(wall_s, 1)
-      << " s; " << spec.problem_files.size() << " problems x " << spec.planners.size() << " planners x "
-      << spec.runs << " runs; time limit " << spec.time_limit_s << " s; seed " << spec.seed << ".  \n";
-  out << "Time: wall time inside `Planner::solve` to the first exact solution (or to the limit), over solved runs. "
+  out << "Runs: " << rows.size() << (complete ? "" : " (interrupted: partial results)") << " in "
+      << fmt(wall_s, 1) << " s; " << spec.problem_files.size() << " problems x " << spec.planners.size()
+      << " planners x " << spec.runs << " runs; time limit " << spec.time_limit_s << " s; seed " << spec.seed
+      << ".  \n";
+  out << "Time: wall time inside `Planner::solve` to the first exact solution (or to the limit), over solved "
+         "runs. "
          "Length ratio: smoothed length / the reference planner's (`"
       << spec.reference << "`) median smoothed length on the same problem. Medians over all solved runs.\n\n";
   out << "| planner | success | median time (ms) | p90 time (ms) | median time / " << spec.reference
@@ -184,10 +188,11 @@ void writeSummary(const std::string& path, const BenchSpec& spec, const std::vec
       if (auto it = ref_median.find(r.problem); it != ref_median.end() && it->second > 0)
         ratio.push_back(r.result.metrics.smoothed_length_m / it->second);
     }
-    out << "| " << planner << " | " << fmt(total ? 100.0 * solved / total : std::nan(""), 1) << " % (" << solved << "/"
-        << total << ") | " << fmt(quantile(t, 0.5)) << " | " << fmt(quantile(t, 0.9)) << " | "
-        << fmt(quantile(t, 0.5) / median_time[spec.reference], 2) << " | " << fmt(quantile(ratio, 0.5)) << " | "
-        << fmt(quantile(cost, 0.5)) << " | " << fmt(quantile(clearance, 0.5)) << " |\n";
+    out << "| " << planner << " | " << fmt(total ? 100.0 * solved / total : std::nan(""), 1) << " % ("
+        << solved << "/" << total << ") | " << fmt(quantile(t, 0.5)) << " | " << fmt(quantile(t, 0.9))
+        << " | " << fmt(quantile(t, 0.5) / median_time[spec.reference], 2) << " | "
+        << fmt(quantile(ratio, 0.5)) << " | " << fmt(quantile(cost, 0.5)) << " | "
+        << fmt(quantile(clearance, 0.5)) << " |\n";
   }
   // Per problem, as in the paper's Table 1: median time to first solution (ms).
   out << "\n## Median time to first solution per problem (ms)\n\n| problem |";
@@ -205,8 +210,8 @@ void writeSummary(const std::string& path, const BenchSpec& spec, const std::vec
           ++total;
           if (r.result.solved) ++solved, t.push_back(r.result.time_s * 1e3);
         }
-      out << " " << fmt(quantile(t, 0.5)) << (solved < total ? " (" + std::to_string(total - solved) + " failed)" : "")
-          << " |";
+      out << " " << fmt(quantile(t, 0.5))
+          << (solved < total ? " (" + std::to_string(total - solved) + " failed)" : "") << " |";
     }
     out << "\n";
   }
@@ -263,9 +268,10 @@ int run(const BenchOptions& o, const std::string& command) {
   if (tty) std::cerr << "\n";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   writeCsv(out_dir + "/results.csv", rows);
-  writeSummary(out_dir + "/summary.md", spec, rows, command + "  (" + hostDescription() + ")", wall, !interrupted);
-  std::cout << "wrote " << out_dir << "/results.csv and " << out_dir << "/summary.md (" << rows.size() << " runs"
-            << (interrupted ? ", interrupted" : "") << ")\n";
+  writeSummary(out_dir + "/summary.md", spec, rows, command + "  (" + hostDescription() + ")", wall,
+               !interrupted);
+  std::cout << "wrote " << out_dir << "/results.csv and " << out_dir << "/summary.md (" << rows.size()
+            << " runs" << (interrupted ? ", interrupted" : "") << ")\n";
   return interrupted ? 130 : 0;
 }
 
@@ -274,7 +280,8 @@ int run(const BenchOptions& o, const std::string& command) {
 void addBenchCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand("bench", "Run a comparative planning benchmark from a bench YAML");
-  cmd->add_option("bench", o->file, "Bench YAML (planners, problems, runs, time_limit_s, reference)")->required();
+  cmd->add_option("bench", o->file, "Bench YAML (planners, problems, runs, time_limit_s, reference)")
+      ->required();
   cmd->add_option("--out", o->out, "Output directory (default runs/<name>)");
   cmd->add_option("--runs", o->runs, "Override the runs per planner and problem")->check(CLI::PositiveNumber);
   auto* seed = cmd->add_option("--seed", o->seed, "OMPL random seed (default: the file's)");

@@ -30,18 +30,20 @@ void printHuman(const PlanResult& r, const PlanningProblem& problem) {
   std::cout << std::fixed << std::setprecision(3);
   std::cout << "problem  " << problem.name << " (" << problem.source << ")\n";
   std::cout << "planner  " << r.planner_id << " (" << r.planner_type << ")";
-  if (!r.sampler_id.empty()) std::cout << ", sampler " << r.sampler_id << " (" << r.sampler_samples << " samples)";
+  if (!r.sampler_id.empty())
+    std::cout << ", sampler " << r.sampler_id << " (" << r.sampler_samples << " samples)";
   std::cout << "\n";
-  std::cout << "result   " << (r.solved ? "solved" : "NOT solved") << " (" << r.status << ") in " << r.time_s * 1e3
-            << " ms\n";
+  std::cout << "result   " << (r.solved ? "solved" : "NOT solved") << " (" << r.status << ") in "
+            << r.time_s * 1e3 << " ms\n";
   if (!r.message.empty()) std::cout << "reason   " << r.message << "\n";
   if (!r.waypoints.empty())
     std::cout << "path     " << r.waypoints.size() << " waypoints, " << r.length_m << " m"
               << (r.exact ? "" : " (approximate: does not reach the goal)") << "\n";
   if (!r.smoothed_waypoints.empty())
-    std::cout << "smoothed " << r.metrics.smoothing << ": " << r.metrics.smoothed_length_m << " m, min clearance "
-              << r.metrics.min_clearance_m << " m, path cost " << r.metrics.path_cost << ", deviation mean "
-              << r.metrics.mean_deviation_m << " m / max " << r.metrics.max_deviation_m << " m\n";
+    std::cout << "smoothed " << r.metrics.smoothing << ": " << r.metrics.smoothed_length_m
+              << " m, min clearance " << r.metrics.min_clearance_m << " m, path cost " << r.metrics.path_cost
+              << ", deviation mean " << r.metrics.mean_deviation_m << " m / max " << r.metrics.max_deviation_m
+              << " m\n";
   std::cout << "seed     " << r.seed << "\n";
 }
 
@@ -52,7 +54,8 @@ int run(const PlanOptions& o) {
   // OMPL warns on every BIT* setup that it renamed itself; errors still show.
   ompl::msg::setLogLevel(o.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_ERROR);
 
-  const std::string planners_file = o.planners_file.empty() ? PlannerRegistry::defaultFile() : o.planners_file;
+  const std::string planners_file =
+      o.planners_file.empty() ? PlannerRegistry::defaultFile() : o.planners_file;
   try {
     const PlannerRegistry registry = PlannerRegistry::fromFile(planners_file);
     const PlanningProblem problem = loadProblem(o.problem);
@@ -82,7 +85,8 @@ void addPlanCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* cmd = app.add_subcommand("plan", "Solve one planning query from a problem file");
   cmd->add_option("problem", o->problem, "Problem YAML (world, robot, start, goal, ...)")->required();
-  cmd->add_option("--planner", o->planner, "Planner id from the registry (default: the problem's, else the registry's)");
+  cmd->add_option("--planner", o->planner,
+                  "Planner id from the registry (default: the problem's, else the registry's)");
   cmd->add_option("--planners", o->planners_file, "Planner registry YAML (default: config/planners.yaml)");
   cmd->add_option("--time-limit", o->time_limit_s, "Planning time limit in seconds")
       ->check(CLI::PositiveNumber)

@@ -24,10 +24,12 @@ void addPlannersCommand(CLI::App& app, Action& action) {
         const PlannerInstance& p = registry.planner(id);
         std::cout << "  " << id << "  " << p.type;
         if (!p.sampler_id.empty()) std::cout << " + sampler " << p.sampler_id;
-        std::cout << (p.termination == Termination::FirstSolution ? "  [first solution]" : "  [time limit]") << "\n";
+        std::cout << (p.termination == Termination::FirstSolution ? "  [first solution]" : "  [time limit]")
+                  << "\n";
         for (const auto& [k, v] : p.params) std::cout << "      " << k << ": " << v << "\n";
       }
-      for (const auto& id : registry.samplerIds()) std::cout << "  sampler " << id << "  " << registry.sampler(id).type << "\n";
+      for (const auto& id : registry.samplerIds())
+        std::cout << "  sampler " << id << "  " << registry.sampler(id).type << "\n";
       return 0;
     };
   });

@@ -21,7 +21,8 @@ struct PluginsOptions {
 
 void printHuman(const std::vector<PluginDescription>& plugins) {
   for (const auto& p : plugins) {
-    std::cout << p.kind << "  " << p.type << "\n    " << p.description << "\n    library: " << p.library << "\n";
+    std::cout << p.kind << "  " << p.type << "\n    " << p.description << "\n    library: " << p.library
+              << "\n";
     for (const auto& q : p.params) {
       std::cout << "    - " << q.name << " = " << q.default_value;
       if (!q.unit.empty()) std::cout << " " << q.unit;
@@ -66,7 +67,8 @@ int run(const PluginsOptions& options) {
     printHuman(plugins);
     if (plugins.empty()) std::cout << "no plugins found\n";
   }
-  for (const auto& failure : catalog.failures()) std::cerr << "warning: not loaded: " << failure.error << "\n";
+  for (const auto& failure : catalog.failures())
+    std::cerr << "warning: not loaded: " << failure.error << "\n";
   return 0;
 }
 
@@ -77,7 +79,8 @@ void addPluginsCommand(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand("plugins", "List every plugin found: kind, type, library, parameters");
   cmd->add_flag("--json", options->json, "Print a JSON array of {kind, type, library, description, params}");
   cmd->add_option("--plugin-path", options->dirs, "Extra plugin directory, searched first (repeatable)");
-  cmd->add_option("--check", options->check, "Load one plugin library and report what is wrong with it, if anything");
+  cmd->add_option("--check", options->check,
+                  "Load one plugin library and report what is wrong with it, if anything");
   cmd->callback([options, &action] { action = [options] { return run(*options); }; });
 }
 

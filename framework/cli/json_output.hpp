@@ -1,7 +1,7 @@
 #pragma once
 // JSON renderings for --json outputs (nlohmann/json is included only in json_output.cpp).
-#include <mavplan/plugin_description.hpp>
 #include <mavplan/planning.hpp>
+#include <mavplan/plugin_description.hpp>
 
 #include <string>
 #include <vector>

@@ -114,7 +114,8 @@ std::vector<std::pair<std::string, ConfigNode>> ConfigNode::items() const {
   if (!node_.IsMap()) fail(std::string("expected a map, got ") + nodeTypeName(node_));
   std::set<std::string> seen;
   for (const auto& kv : node_) {
-    if (!kv.first.IsScalar()) throw ConfigError(locate(*file_, kv.first.Mark()) + ": keys must be plain names");
+    if (!kv.first.IsScalar())
+      throw ConfigError(locate(*file_, kv.first.Mark()) + ": keys must be plain names");
     const std::string key = kv.first.Scalar();
     // yaml-cpp keeps duplicate keys silently; a duplicate id is almost always a copy-paste slip.
     if (!seen.insert(key).second)
@@ -190,7 +191,8 @@ bool ConfigNode::asBool() const {
 std::vector<double> ConfigNode::asDoubles(std::size_t count) const {
   if (!node_.IsSequence() || node_.size() != count)
     fail("expected a list of " + std::to_string(count) + " numbers, got " +
-         (node_.IsSequence() ? "a list of " + std::to_string(node_.size()) : std::string(nodeTypeName(node_))));
+         (node_.IsSequence() ? "a list of " + std::to_string(node_.size())
+                             : std::string(nodeTypeName(node_))));
   std::vector<double> out;
   for (const auto& e : elements()) out.push_back(e.asDouble());
   return out;

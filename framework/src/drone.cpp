@@ -34,12 +34,18 @@ namespace mavplan {
 
 const char* toString(PlatformState state) {
   switch (state) {
-    case PlatformState::Disarmed: return "disarmed";
-    case PlatformState::Landed: return "landed";
-    case PlatformState::TakingOff: return "taking_off";
-    case PlatformState::Flying: return "flying";
-    case PlatformState::Landing: return "landing";
-    case PlatformState::Emergency: return "emergency";
+    case PlatformState::Disarmed:
+      return "disarmed";
+    case PlatformState::Landed:
+      return "landed";
+    case PlatformState::TakingOff:
+      return "taking_off";
+    case PlatformState::Flying:
+      return "flying";
+    case PlatformState::Landing:
+      return "landing";
+    case PlatformState::Emergency:
+      return "emergency";
   }
   return "unknown";
 }
@@ -86,7 +92,8 @@ bool DroneInterface::takeOff(double altitude_m) {
 }
 
 bool DroneInterface::land() {
-  return transition(PlatformState::Flying, PlatformState::Landing, PlatformState::Landed, [this] { return onLand(); });
+  return transition(PlatformState::Flying, PlatformState::Landing, PlatformState::Landed,
+                    [this] { return onLand(); });
 }
 
 void DroneInterface::emergencyStop() {

@@ -11,10 +11,14 @@ namespace mavplan {
 
 const char* toString(ParamType type) {
   switch (type) {
-    case ParamType::Double: return "double";
-    case ParamType::Int: return "int";
-    case ParamType::Bool: return "bool";
-    case ParamType::String: return "string";
+    case ParamType::Double:
+      return "double";
+    case ParamType::Int:
+      return "int";
+    case ParamType::Bool:
+      return "bool";
+    case ParamType::String:
+      return "string";
   }
   return "?";
 }
@@ -97,7 +101,8 @@ std::variant<ParamValue, std::string> parseParamValue(const ParamSpec& spec, con
       char* end = nullptr;
       errno = 0;
       long long v = std::strtoll(text.c_str(), &end, 10);
-      if (text.empty() || *end != '\0' || errno == ERANGE) return expected + " (an integer), got '" + text + "'";
+      if (text.empty() || *end != '\0' || errno == ERANGE)
+        return expected + " (an integer), got '" + text + "'";
       if (auto err = checkRange(spec, static_cast<double>(v)); !err.empty()) return err;
       return ParamValue{static_cast<std::int64_t>(v)};
     }

@@ -14,9 +14,12 @@ namespace mavplan {
 
 const char* toString(Smoothing smoothing) {
   switch (smoothing) {
-    case Smoothing::BSpline: return "bspline";
-    case Smoothing::Shortcut: return "shortcut";
-    case Smoothing::None: return "none";
+    case Smoothing::BSpline:
+      return "bspline";
+    case Smoothing::Shortcut:
+      return "shortcut";
+    case Smoothing::None:
+      return "none";
   }
   return "?";
 }
@@ -60,8 +63,9 @@ std::optional<Path3> shortcutSmooth(const Path3& raw, const ObstacleQuery& obsta
 
 }  // namespace
 
-SmoothingResult smoothPath(const Path3& raw, Smoothing method, const ObstacleQuery& obstacles, const RobotBody& body,
-                           const std::shared_ptr<ompl::base::SpaceInformation>& si, double max_segment_m) {
+SmoothingResult smoothPath(const Path3& raw, Smoothing method, const ObstacleQuery& obstacles,
+                           const RobotBody& body, const std::shared_ptr<ompl::base::SpaceInformation>& si,
+                           double max_segment_m) {
   if (raw.size() >= 3) {
     if (method == Smoothing::BSpline)
       if (auto curve = bsplineSmooth(raw, obstacles, body, max_segment_m)) return {*curve, "bspline"};
@@ -134,7 +138,8 @@ PathMetrics computeMetrics(const Path3& raw, const SmoothingResult& smoothed, co
   m.smoothed_length_m = pathLength(smoothed.path);
   m.smoothing = smoothed.used;
   m.path_cost = pathCost(smoothed.path, target);
-  const auto samples = std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(m.smoothed_length_m / step_m)) + 1);
+  const auto samples =
+      std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(m.smoothed_length_m / step_m)) + 1);
   const Path3 dense = resampleByArcLength(smoothed.path, samples);
   m.min_clearance_m = std::numeric_limits<double>::infinity();
   double deviation_sum = 0.0;

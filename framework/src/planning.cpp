@@ -28,14 +28,17 @@ std::string text(const Vec3& p) {
 void checkEndpoint(const PlanningProblem& problem, const Vec3& p, const char* what,
                    PlanningQueryError::Code out_of_bounds, PlanningQueryError::Code occupied) {
   const Aabb& b = problem.world.bounds;
-  if (!p.allFinite()) throw PlanningQueryError(PlanningQueryError::Code::InvalidQuery, std::string(what) + " is not finite");
+  if (!p.allFinite())
+    throw PlanningQueryError(PlanningQueryError::Code::InvalidQuery, std::string(what) + " is not finite");
   if (!b.contains(p))
-    throw PlanningQueryError(out_of_bounds, std::string(what) + " " + text(p) + " is outside the world bounds " +
-                                                text(b.min) + " - " + text(b.max) + " (" + problem.source + ")");
+    throw PlanningQueryError(out_of_bounds, std::string(what) + " " + text(p) +
+                                                " is outside the world bounds " + text(b.min) + " - " +
+                                                text(b.max) + " (" + problem.source + ")");
   if (!problem.world.obstacles->isFree(p, problem.robot)) {
     const auto hits = problem.world.obstacles->collidingObstacles(p, problem.robot);
-    throw PlanningQueryError(occupied, std::string(what) + " " + text(p) + " is occupied: the robot there touches " +
-                                           joinList(hits) + " (" + problem.source + ")");
+    throw PlanningQueryError(occupied, std::string(what) + " " + text(p) +
+                                           " is occupied: the robot there touches " + joinList(hits) + " (" +
+                                           problem.source + ")");
   }
 }
 
@@ -55,8 +58,8 @@ void validateQuery(const PlanningProblem& problem) {
 PlanResult plan(const PlannerRegistry& registry, const PlanningProblem& problem, const PlanRequest& request) {
   PlanResult result;
   result.planner_id = !request.planner_id.empty() ? request.planner_id
-                      : problem.planner          ? *problem.planner
-                                                 : registry.defaultPlannerId();
+                      : problem.planner           ? *problem.planner
+                                                  : registry.defaultPlannerId();
   const PlannerInstance& instance = registry.planner(result.planner_id);  // unknown id -> ConfigError
   result.planner_type = instance.type;
   if (!(request.time_limit_s > 0.0))
@@ -92,9 +95,11 @@ PlanResult plan(const PlannerRegistry& registry, const PlanningProblem& problem,
   planner.setProblemDefinition(pdef);
   planner.setup();
 
-  ompl::base::PlannerTerminationCondition ptc = ompl::base::timedPlannerTerminationCondition(request.time_limit_s);
+  ompl::base::PlannerTerminationCondition ptc =
+      ompl::base::timedPlannerTerminationCondition(request.time_limit_s);
   if (instance.termination == Termination::FirstSolution)
-    ptc = ompl::base::plannerOrTerminationCondition(ptc, ompl::base::exactSolnPlannerTerminationCondition(pdef));
+    ptc = ompl::base::plannerOrTerminationCondition(ptc,
+                                                    ompl::base::exactSolnPlannerTerminationCondition(pdef));
 
   const auto t0 = std::chrono::steady_clock::now();
   const ompl::base::PlannerStatus status = planner.solve(ptc);
@@ -111,8 +116,9 @@ PlanResult plan(const PlannerRegistry& registry, const PlanningProblem& problem,
     result.length_m = pathLength(result.waypoints);
     const SmoothingResult smoothed =
         smoothPath(result.waypoints, instance.smoothing, *problem.world.obstacles, problem.robot, si);
-    result.metrics = computeMetrics(result.waypoints, smoothed, context.target_trajectory, *problem.world.obstacles,
-                                    problem.robot, 0.5 * problem.world.obstacles->resolution_m());
+    result.metrics =
+        computeMetrics(result.waypoints, smoothed, context.target_trajectory, *problem.world.obstacles,
+                       problem.robot, 0.5 * problem.world.obstacles->resolution_m());
     result.smoothed_waypoints = smoothed.path;
   }
   if (configured.sampler_usage.samples) result.sampler_samples = *configured.sampler_usage.samples;

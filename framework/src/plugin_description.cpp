@@ -42,8 +42,8 @@ PluginDescription describePlugin(const PluginEntry& entry) {
     d.params = plannerParams(entry);
   } else {
     for (const auto& spec : entry.cls->params)
-      d.params.push_back({spec.name, toString(spec.type), spec.default_value, spec.unit, specRange(spec),
-                          spec.description});
+      d.params.push_back(
+          {spec.name, toString(spec.type), spec.default_value, spec.unit, specRange(spec), spec.description});
   }
   return d;
 }

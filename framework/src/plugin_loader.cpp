@@ -47,7 +47,8 @@ std::shared_ptr<const PluginLibrary> PluginLibrary::open(const std::string& path
   dlerror();
   // RTLD_NOW: an unresolved symbol fails here with its name, not later with a crash mid-flight.
   // RTLD_LOCAL: plugins cannot see or clash with each other's symbols.
-  // An absolute path: dlopen() would search the library path, not the working directory, for a bare file name.
+  // An absolute path: dlopen() would search the library path, not the working directory, for a bare file
+  // name.
   void* handle = dlopen(fs::absolute(path).c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* err = dlerror();
@@ -66,7 +67,8 @@ std::shared_ptr<const PluginLibrary> PluginLibrary::open(const std::string& path
     throw NotAPluginError("'" + path + "' is not a mavplan plugin: it does not export '" + kAbiSymbol +
                           "' (a plugin declares itself with MAVPLAN_DECLARE_PLUGIN)");
   const mavplan_plugin_abi_info* abi = abi_fn();
-  if (!abi) throw NotAPluginError("'" + path + "' is not a mavplan plugin: " + kAbiSymbol + "() returned null");
+  if (!abi)
+    throw NotAPluginError("'" + path + "' is not a mavplan plugin: " + kAbiSymbol + "() returned null");
 
   const std::string ours = versionText(MAVPLAN_PLUGIN_ABI_VERSION, MAVPLAN_VERSION_STRING);
   if (abi->abi_version != MAVPLAN_PLUGIN_ABI_VERSION)
@@ -86,8 +88,8 @@ std::shared_ptr<const PluginLibrary> PluginLibrary::open(const std::string& path
   using ManifestFn = const PluginManifest* (*)();
   auto manifest_fn = reinterpret_cast<ManifestFn>(dlsym(handle, kManifestSymbol));
   if (!manifest_fn)
-    throw NotAPluginError("'" + path + "' is not a mavplan plugin: it exports '" + kAbiSymbol + "' but not '" +
-                          kManifestSymbol + "'");
+    throw NotAPluginError("'" + path + "' is not a mavplan plugin: it exports '" + kAbiSymbol +
+                          "' but not '" + kManifestSymbol + "'");
   const PluginManifest* manifest = manifest_fn();
   if (!manifest) throw NotAPluginError("'" + path + "': " + kManifestSymbol + "() returned null");
 
@@ -196,8 +198,8 @@ const PluginEntry& PluginCatalog::find(PluginKind kind, const std::string& type)
   for (const auto& entry : entries_)
     if (entry.cls->type == type) {
       if (entry.cls->kind == kind) return entry;
-      throw UnknownPluginTypeError("plugin type '" + type + "' is a " + toString(entry.cls->kind) + " (from '" +
-                                   entry.library->path() + "'), not a " + toString(kind));
+      throw UnknownPluginTypeError("plugin type '" + type + "' is a " + toString(entry.cls->kind) +
+                                   " (from '" + entry.library->path() + "'), not a " + toString(kind));
     }
   std::string message = std::string("unknown ") + toString(kind) + " type '" + type + "'; known " +
                         toString(kind) + " types: " + joinList(types(kind));

@@ -9,8 +9,8 @@
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include <dlfcn.h>
@@ -45,7 +45,8 @@ std::string checkRangeSuggestion(const std::string& suggestion, const std::strin
   const double hi = std::strtod(parts.back().c_str(), nullptr);
   if (v < lo || v > hi) {
     std::ostringstream msg;
-    msg << "value " << value << " out of range; accepted: [" << lo << ", " << hi << "] (OMPL's declared range)";
+    msg << "value " << value << " out of range; accepted: [" << lo << ", " << hi
+        << "] (OMPL's declared range)";
     return msg.str();
   }
   return "";
@@ -75,12 +76,14 @@ std::string samplerBypassed(const PlannerInstance& planner, const SamplerInstanc
   objective->setCostThreshold(objective->infiniteCost());
   pdef->setOptimizationObjective(objective);
   probe->setProblemDefinition(pdef);
-  probe->solve(ompl::base::plannerOrTerminationCondition(ompl::base::timedPlannerTerminationCondition(0.05),
-                                                         ompl::base::exactSolnPlannerTerminationCondition(pdef)));
+  probe->solve(
+      ompl::base::plannerOrTerminationCondition(ompl::base::timedPlannerTerminationCondition(0.05),
+                                                ompl::base::exactSolnPlannerTerminationCondition(pdef)));
   if (*samples > 0) return "";
   return "planner type '" + planner.type + "' never draws from sampler '" + sampler.id +
          "' (OMPL's informed planners use their own informed sampler); pair the sampler with a planner that "
-         "uses the space's sampler (RRTstar without informed_sampling, RRTConnect, RRT, PRMstar, FMT, ...) or "
+         "uses the space's sampler (RRTstar without informed_sampling, RRTConnect, RRT, PRMstar, FMT, ...) "
+         "or "
          "remove 'sampler:'";
 }
 
@@ -114,7 +117,8 @@ std::string applyOmplParams(ompl::base::Planner& planner, const std::map<std::st
     // A range suggestion is OMPL's declared range, but some planners' own defaults lie outside
     // it (SPARStwo's max_failures): writing the default explicitly must stay possible.
     const bool is_default = value == param.getValue();
-    if (auto err = checkRangeSuggestion(suggestion, value); !err.empty() && !is_default) return key + ": " + err;
+    if (auto err = checkRangeSuggestion(suggestion, value); !err.empty() && !is_default)
+      return key + ": " + err;
     if (!param.setValue(value)) return key + ": OMPL rejected value '" + raw + "'";
   }
   return "";
@@ -133,11 +137,13 @@ std::string PlannerRegistry::defaultFile() {
   return std::string(MAVPLAN_SOURCE_CONFIG_DIR) + "/planners.yaml";
 }
 
-PlannerRegistry PlannerRegistry::fromFile(const std::string& path, std::shared_ptr<const PluginCatalog> catalog) {
+PlannerRegistry PlannerRegistry::fromFile(const std::string& path,
+                                          std::shared_ptr<const PluginCatalog> catalog) {
   return fromNode(ConfigNode::loadFile(path), std::move(catalog));
 }
 
-PlannerRegistry PlannerRegistry::fromNode(const ConfigNode& root, std::shared_ptr<const PluginCatalog> catalog) {
+PlannerRegistry PlannerRegistry::fromNode(const ConfigNode& root,
+                                          std::shared_ptr<const PluginCatalog> catalog) {
   if (!root.isMap()) root.fail("expected a map with 'samplers' and 'planners'");
   root.allowOnly({"plugin_path", "default_planner", "samplers", "planners"});
   PlannerRegistry registry;
@@ -204,7 +210,9 @@ PlannerRegistry PlannerRegistry::fromNode(const ConfigNode& root, std::shared_pt
       inst.sampler_id = sampler->asString();
       bool known = false;
       for (const auto& s : registry.samplers_) known = known || s.id == inst.sampler_id;
-      if (!known) sampler->fail("unknown sampler id '" + inst.sampler_id + "'; valid: " + joinList(registry.samplerIds()));
+      if (!known)
+        sampler->fail("unknown sampler id '" + inst.sampler_id +
+                      "'; valid: " + joinList(registry.samplerIds()));
     }
     if (auto termination = node.optional("termination"))
       inst.termination = termination->asChoice({"first_solution", "time_limit"}) == "first_solution"
@@ -212,7 +220,9 @@ PlannerRegistry PlannerRegistry::fromNode(const ConfigNode& root, std::shared_pt
                              : Termination::TimeLimit;
     if (auto smooth = node.optional("smooth")) {
       const std::string method = smooth->asChoice({"bspline", "shortcut", "none"});
-      inst.smoothing = method == "bspline" ? Smoothing::BSpline : method == "shortcut" ? Smoothing::Shortcut : Smoothing::None;
+      inst.smoothing = method == "bspline"    ? Smoothing::BSpline
+                       : method == "shortcut" ? Smoothing::Shortcut
+                                              : Smoothing::None;
     }
     if (auto params = node.optional("params")) {
       // Validate each value on a real instance, so errors point at the exact line.
@@ -237,7 +247,8 @@ PlannerRegistry PlannerRegistry::fromNode(const ConfigNode& root, std::shared_pt
     bool known = false;
     for (const auto& p : registry.planners_) known = known || p.id == registry.default_planner_;
     if (!known)
-      def->fail("unknown planner id '" + registry.default_planner_ + "'; valid: " + joinList(registry.plannerIds()));
+      def->fail("unknown planner id '" + registry.default_planner_ +
+                "'; valid: " + joinList(registry.plannerIds()));
   } else {
     registry.default_planner_ = registry.planners_.front().id;
   }

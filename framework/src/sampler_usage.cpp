@@ -32,7 +32,8 @@ class CountingStateSampler : public ompl::base::StateSampler {
 
 }  // namespace
 
-StateSamplerAllocatorFn countingAllocator(StateSamplerAllocatorFn inner, std::shared_ptr<std::uint64_t> counter) {
+StateSamplerAllocatorFn countingAllocator(StateSamplerAllocatorFn inner,
+                                          std::shared_ptr<std::uint64_t> counter) {
   return [inner = std::move(inner), counter = std::move(counter)](const ompl::base::StateSpace* space) {
     return std::make_shared<CountingStateSampler>(space, inner(space), counter);
   };

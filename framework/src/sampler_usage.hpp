@@ -9,6 +9,7 @@
 
 namespace mavplan {
 
-StateSamplerAllocatorFn countingAllocator(StateSamplerAllocatorFn inner, std::shared_ptr<std::uint64_t> counter);
+StateSamplerAllocatorFn countingAllocator(StateSamplerAllocatorFn inner,
+                                          std::shared_ptr<std::uint64_t> counter);
 
 }  // namespace mavplan

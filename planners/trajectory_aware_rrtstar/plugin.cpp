@@ -9,7 +9,8 @@ mavplan::PluginManifest makeManifest() {
   mavplan::PluginClass cls;
   cls.kind = mavplan::PluginKind::Planner;
   cls.type = "mavplan::TrajectoryAwareRRTstar";
-  cls.description = "The paper's improved RRT*: trajectory-aware sample selection (Algorithm 2), first solution";
+  cls.description =
+      "The paper's improved RRT*: trajectory-aware sample selection (Algorithm 2), first solution";
   cls.make_planner = [](const ompl::base::SpaceInformationPtr& si, const mavplan::PlanningContext& context) {
     return std::make_shared<mavplan::TrajectoryAwareRRTstar>(si, context);
   };

@@ -14,6 +14,8 @@ mavplan::PluginManifest makeManifest() {
 
 }  // namespace
 
-extern "C" MAVPLAN_PLUGIN_EXPORT int mavplan_test_uses_undefined(int x) { return mavplan_test_undefined_function(x); }
+extern "C" MAVPLAN_PLUGIN_EXPORT int mavplan_test_uses_undefined(int x) {
+  return mavplan_test_undefined_function(x);
+}
 
 MAVPLAN_DECLARE_PLUGIN(makeManifest)

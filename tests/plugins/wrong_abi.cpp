@@ -4,8 +4,8 @@
 #include <mavplan/plugin.hpp>
 
 extern "C" MAVPLAN_PLUGIN_EXPORT const mavplan_plugin_abi_info* mavplan_plugin_abi() {
-  static const mavplan_plugin_abi_info info{MAVPLAN_PLUGIN_ABI_VERSION + 100, "99.0.0", MAVPLAN_OMPL_VERSION_STRING,
-                                            _GLIBCXX_USE_CXX11_ABI};
+  static const mavplan_plugin_abi_info info{MAVPLAN_PLUGIN_ABI_VERSION + 100, "99.0.0",
+                                            MAVPLAN_OMPL_VERSION_STRING, _GLIBCXX_USE_CXX11_ABI};
   return &info;
 }
 

@@ -37,11 +37,11 @@ class DroneInterface {
 
   // State transitions. Each returns false, leaving the state unchanged, when the transition
   // is not allowed from the current state or the backend refuses it.
-  bool arm();                        // Disarmed -> Landed
-  bool disarm();                     // Landed -> Disarmed
-  bool takeOff(double altitude_m);   // Landed -> TakingOff -> Flying
-  bool land();                       // Flying -> Landing -> Landed
-  void emergencyStop();              // any -> Emergency; the backend must stop the motors or hover
+  bool arm();                       // Disarmed -> Landed
+  bool disarm();                    // Landed -> Disarmed
+  bool takeOff(double altitude_m);  // Landed -> TakingOff -> Flying
+  bool land();                      // Flying -> Landing -> Landed
+  void emergencyStop();             // any -> Emergency; the backend must stop the motors or hover
 
   // Accepted only while Flying; otherwise refused (returns false) and the backend is not called.
   bool sendVelocity(const VelocityCommand& command);
@@ -65,8 +65,7 @@ class DroneInterface {
   void publishOdometry(const Odometry& odometry) const;
 
  private:
-  bool transition(PlatformState from, PlatformState via, PlatformState to,
-                  const std::function<bool()>& hook);
+  bool transition(PlatformState from, PlatformState via, PlatformState to, const std::function<bool()>& hook);
   mutable std::mutex state_mutex_;
   PlatformState state_ = PlatformState::Disarmed;
   bool transition_in_progress_ = false;  // guarded by state_mutex_; see drone.cpp

@@ -28,7 +28,7 @@ struct Pose {
 struct RobotBody {
   enum class Shape { Sphere, Box };
   Shape shape = Shape::Sphere;
-  double radius_m = 0.3;          // Sphere
+  double radius_m = 0.3;              // Sphere
   Vec3 size_m = Vec3::Constant(0.6);  // Box: full edge lengths
   static RobotBody sphere(double radius_m) {
     RobotBody b;

@@ -16,13 +16,13 @@ const char* toString(ParamType type);
 // One parameter as a plugin declares it. The framework validates configured values against it
 // (type, inclusive range, choices) before the plugin sees them, and fills in defaults.
 struct ParamSpec {
-  std::string name;           // with its unit as suffix where it has one: radius_m, rate_hz
+  std::string name;  // with its unit as suffix where it has one: radius_m, rate_hz
   ParamType type = ParamType::Double;
   std::string default_value;  // as text, parsed with the same rules as configured values
   std::string unit;           // "m", "s", "" for none; for documentation
   std::string description;
-  std::optional<double> min;  // numeric types: inclusive lower bound
-  std::optional<double> max;  // numeric types: inclusive upper bound
+  std::optional<double> min;         // numeric types: inclusive lower bound
+  std::optional<double> max;         // numeric types: inclusive upper bound
   std::vector<std::string> choices;  // String: accepted values; empty means any
 };
 

@@ -27,8 +27,9 @@ struct SmoothingResult {
 // `max_segment_m` so it cannot cut corners by more than a fraction of that; on collision the
 // spacing is halved a few times before falling back. Shortcutting uses OMPL's PathSimplifier on
 // `si` (its motion validator checks the swept volume).
-SmoothingResult smoothPath(const Path3& raw, Smoothing method, const ObstacleQuery& obstacles, const RobotBody& body,
-                           const std::shared_ptr<ompl::base::SpaceInformation>& si, double max_segment_m = 0.5);
+SmoothingResult smoothPath(const Path3& raw, Smoothing method, const ObstacleQuery& obstacles,
+                           const RobotBody& body, const std::shared_ptr<ompl::base::SpaceInformation>& si,
+                           double max_segment_m = 0.5);
 
 // Resamples a polyline at `count` points equally spaced in arc length (ends kept).
 Path3 resampleByArcLength(const Path3& path, std::size_t count);
@@ -51,8 +52,8 @@ struct PathMetrics {
   double min_clearance_m = 0.0;    // of the smoothed path: body surface to nearest obstacle
   double mean_deviation_m = 0.0;   // smoothed path to the target trajectory, sampled
   double max_deviation_m = 0.0;
-  double path_cost = 0.0;          // pathCost(smoothed, target)
-  std::string smoothing;           // what smoothPath actually used
+  double path_cost = 0.0;  // pathCost(smoothed, target)
+  std::string smoothing;   // what smoothPath actually used
 };
 
 // Clearance and deviation are sampled along the path every `step_m`.

@@ -9,9 +9,9 @@ namespace mavplan {
 struct PlanningContext {
   ObstacleQueryPtr obstacles;  // may be null when a plugin is only being described
   RobotBody robot;
-  Vec3 start = Vec3::Zero();   // the query's start and goal (samplers shape their space by them)
+  Vec3 start = Vec3::Zero();  // the query's start and goal (samplers shape their space by them)
   Vec3 goal = Vec3::Zero();
-  Path3 target_trajectory;     // the path to stay close to; at least start -> goal
+  Path3 target_trajectory;  // the path to stay close to; at least start -> goal
   Aabb bounds;
 };
 

@@ -28,8 +28,8 @@
 // look the same to the loader.
 #define MAVPLAN_DETAIL_STR2(x) #x
 #define MAVPLAN_DETAIL_STR(x) MAVPLAN_DETAIL_STR2(x)
-#define MAVPLAN_OMPL_VERSION_STRING                                                      \
-  MAVPLAN_DETAIL_STR(OMPL_MAJOR_VERSION)                                                 \
+#define MAVPLAN_OMPL_VERSION_STRING      \
+  MAVPLAN_DETAIL_STR(OMPL_MAJOR_VERSION) \
   "." MAVPLAN_DETAIL_STR(OMPL_MINOR_VERSION) "." MAVPLAN_DETAIL_STR(OMPL_PATCH_VERSION)
 
 namespace ompl::base {
@@ -89,13 +89,13 @@ struct mavplan_plugin_abi_info {
 
 #define MAVPLAN_PLUGIN_EXPORT __attribute__((visibility("default")))
 
-#define MAVPLAN_DECLARE_PLUGIN(make_manifest_function)                                         \
-  extern "C" MAVPLAN_PLUGIN_EXPORT const mavplan_plugin_abi_info* mavplan_plugin_abi() {     \
-    static const mavplan_plugin_abi_info info{MAVPLAN_PLUGIN_ABI_VERSION, MAVPLAN_VERSION_STRING, \
+#define MAVPLAN_DECLARE_PLUGIN(make_manifest_function)                                              \
+  extern "C" MAVPLAN_PLUGIN_EXPORT const mavplan_plugin_abi_info* mavplan_plugin_abi() {            \
+    static const mavplan_plugin_abi_info info{MAVPLAN_PLUGIN_ABI_VERSION, MAVPLAN_VERSION_STRING,   \
                                               MAVPLAN_OMPL_VERSION_STRING, _GLIBCXX_USE_CXX11_ABI}; \
-    return &info;                                                                          \
-  }                                                                                        \
-  extern "C" MAVPLAN_PLUGIN_EXPORT const ::mavplan::PluginManifest* mavplan_plugin_manifest() { \
-    static const ::mavplan::PluginManifest manifest = make_manifest_function();             \
-    return &manifest;                                                                      \
+    return &info;                                                                                   \
+  }                                                                                                 \
+  extern "C" MAVPLAN_PLUGIN_EXPORT const ::mavplan::PluginManifest* mavplan_plugin_manifest() {     \
+    static const ::mavplan::PluginManifest manifest = make_manifest_function();                     \
+    return &manifest;                                                                               \
   }

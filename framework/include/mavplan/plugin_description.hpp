@@ -14,7 +14,7 @@ struct ParamDescription {
   std::string type;           // double, int, bool, string; "ompl" for OMPL ParamSet entries
   std::string default_value;  // for OMPL planners: the value before setup() (0 = computed in setup)
   std::string unit;
-  std::string range;          // "[0, 1]", "a, b, c", OMPL's range suggestion, or ""
+  std::string range;  // "[0, 1]", "a, b, c", OMPL's range suggestion, or ""
   std::string description;
 };
 

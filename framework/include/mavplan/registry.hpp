@@ -41,7 +41,7 @@ struct PlannerInstance {
   std::string id;
   std::string type;
   std::string description;
-  std::string sampler_id;                    // empty: the space's default sampler
+  std::string sampler_id;                     // empty: the space's default sampler
   std::map<std::string, std::string> params;  // OMPL ParamSet names -> values as text
   Termination termination = Termination::FirstSolution;
   Smoothing smoothing = Smoothing::BSpline;  // `smooth:` bspline | shortcut | none
@@ -82,7 +82,8 @@ class PlannerRegistry {
   const PluginCatalog& catalog() const { return *catalog_; }
 
   // Creates the planner for `si`, installing its sampler on si's state space first.
-  ConfiguredPlanner makePlanner(const std::string& id, const std::shared_ptr<ompl::base::SpaceInformation>& si,
+  ConfiguredPlanner makePlanner(const std::string& id,
+                                const std::shared_ptr<ompl::base::SpaceInformation>& si,
                                 const PlanningContext& context) const;
 
  private:
