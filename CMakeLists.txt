@@ -63,6 +63,7 @@ add_subdirectory(framework)
 add_subdirectory(planners)
 add_subdirectory(samplers)
 add_subdirectory(plugins)
+add_subdirectory(examples)
 
 include(CTest)
 if(BUILD_TESTING)
