@@ -426,16 +426,7 @@ TEST(AStar, PlansEveryExampleProblemThroughTheRegistry) {
   }
 
   // A goal inside a closed shell: plan() reports the planner's reason.
-  const std::string shell = writeTestFile(
-      "astar_shell.yaml",
-      "world:\n  bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n  resolution_m: 0.5\n  obstacles:\n"
-      "    - {type: box, center: [8, 8, 6.9], size: [2.4, 2.4, 0.2]}\n"
-      "    - {type: box, center: [8, 8, 9.1], size: [2.4, 2.4, 0.2]}\n"
-      "    - {type: box, center: [6.9, 8, 8], size: [0.2, 2.4, 2.4]}\n"
-      "    - {type: box, center: [9.1, 8, 8], size: [0.2, 2.4, 2.4]}\n"
-      "    - {type: box, center: [8, 6.9, 8], size: [2.4, 0.2, 2.4]}\n"
-      "    - {type: box, center: [8, 9.1, 8], size: [2.4, 0.2, 2.4]}\n"
-      "robot: {shape: sphere, radius_m: 0.2}\nstart: [1, 1, 1]\ngoal: [8, 8, 8]\n");
+  const std::string shell = writeTestFile("astar_shell.yaml", mavplan::test::enclosedGoalProblem(0.5));
   const PlanResult unreachable = plan(registry, loadProblem(shell), request);
   EXPECT_FALSE(unreachable.solved);
   EXPECT_TRUE(unreachable.waypoints.empty());

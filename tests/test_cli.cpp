@@ -10,30 +10,10 @@
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-};
+using mavplan::test::CliRun;
+using mavplan::test::runCli;
 
-// Runs the CLI with `args` (stdout captured, stderr appended to it after a marker).
-CliRun runCli(const std::string& args) {
-  const std::string err_file = std::string(MAVPLAN_TEST_DATA_DIR) + "/cli_stderr.txt";
-  const std::string cmd = std::string(MAVPLAN_BINARY_DIR) + "/bin/mavplan " + args + " 2>" + err_file;
-  CliRun run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buf{};
-  for (std::size_t n; (n = fread(buf.data(), 1, buf.size(), pipe)) > 0;) run.out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream err(err_file);
-  run.out += "\n--- stderr ---\n" + std::string(std::istreambuf_iterator<char>(err), {});
-  return run;
-}
-
-nlohmann::json jsonOf(const CliRun& run) {
-  return nlohmann::json::parse(run.out.substr(0, run.out.find("\n--- stderr ---")));
-}
+nlohmann::json jsonOf(const CliRun& run) { return nlohmann::json::parse(run.out); }
 
 const std::string kProblems = std::string(MAVPLAN_SOURCE_DIR) + "/config/problems/";
 
@@ -41,7 +21,7 @@ const std::string kProblems = std::string(MAVPLAN_SOURCE_DIR) + "/config/problem
 
 TEST(Cli, PluginsJsonListsEveryStockPlannerAndTheUniformSampler) {
   const CliRun run = runCli("plugins --json");
-  ASSERT_EQ(run.status, 0) << run.out;
+  ASSERT_EQ(run.status, 0) << run.all();
   const auto plugins = jsonOf(run);
   ASSERT_TRUE(plugins.is_array());
   std::set<std::string> types;
@@ -66,7 +46,7 @@ TEST(Cli, PluginsJsonListsEveryStockPlannerAndTheUniformSampler) {
 
 TEST(Cli, PlanJsonHasTheDocumentedKeysAndExitsZeroWhenSolved) {
   const CliRun run = runCli("plan " + kProblems + "boxes.yaml --planner rrtconnect --seed 7 --json");
-  ASSERT_EQ(run.status, 0) << run.out;
+  ASSERT_EQ(run.status, 0) << run.all();
   const auto r = jsonOf(run);
   for (const char* key : {"planner", "type", "solved", "exact", "time_s", "length_m", "waypoints", "seed"})
     EXPECT_TRUE(r.contains(key)) << key;
@@ -79,30 +59,22 @@ TEST(Cli, PlanJsonHasTheDocumentedKeysAndExitsZeroWhenSolved) {
 
 TEST(Cli, UnknownPlannerIdIsBadInputListingValidIds) {
   const CliRun run = runCli("plan " + kProblems + "boxes.yaml --planner rrtstr");
-  EXPECT_EQ(run.status, 2) << run.out;
-  EXPECT_CONTAINS(run.out, "unknown planner id 'rrtstr'");
-  EXPECT_CONTAINS(run.out, "rrtstar");
+  EXPECT_EQ(run.status, 2) << run.all();
+  EXPECT_CONTAINS(run.all(), "unknown planner id 'rrtstr'");
+  EXPECT_CONTAINS(run.all(), "rrtstar");
 }
 
 TEST(Cli, MissingProblemFileIsBadInput) {
   const CliRun run = runCli("plan /nonexistent/problem.yaml");
-  EXPECT_EQ(run.status, 2) << run.out;
-  EXPECT_CONTAINS(run.out, "/nonexistent/problem.yaml: file not found");
+  EXPECT_EQ(run.status, 2) << run.all();
+  EXPECT_CONTAINS(run.all(), "/nonexistent/problem.yaml: file not found");
 }
 
 TEST(Cli, UnreachableGoalExitsOneWithSolvedFalse) {
-  const std::string problem = mavplan::test::writeTestFile(
-      "cli_unreachable.yaml",
-      "world:\n  bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n  obstacles:\n"
-      "    - {type: box, center: [8, 8, 6.9], size: [2.4, 2.4, 0.2]}\n"
-      "    - {type: box, center: [8, 8, 9.1], size: [2.4, 2.4, 0.2]}\n"
-      "    - {type: box, center: [6.9, 8, 8], size: [0.2, 2.4, 2.4]}\n"
-      "    - {type: box, center: [9.1, 8, 8], size: [0.2, 2.4, 2.4]}\n"
-      "    - {type: box, center: [8, 6.9, 8], size: [2.4, 0.2, 2.4]}\n"
-      "    - {type: box, center: [8, 9.1, 8], size: [2.4, 0.2, 2.4]}\n"
-      "robot: {shape: sphere, radius_m: 0.2}\nstart: [1, 1, 1]\ngoal: [8, 8, 8]\n");
+  const std::string problem =
+      mavplan::test::writeTestFile("cli_unreachable.yaml", mavplan::test::enclosedGoalProblem());
   const CliRun run = runCli("plan " + problem + " --planner rrtconnect --time-limit 0.2 --json");
-  EXPECT_EQ(run.status, 1) << run.out;
+  EXPECT_EQ(run.status, 1) << run.all();
   const auto r = jsonOf(run);
   EXPECT_FALSE(r["solved"].get<bool>());
   EXPECT_FALSE(r["exact"].get<bool>());
@@ -118,9 +90,9 @@ TEST(Cli, BadArgumentsAreBadInput) {
 TEST(Cli, PluginsCheckReportsWhatIsWrong) {
   const CliRun bad = runCli("plugins --check /nonexistent/libx.so");
   EXPECT_EQ(bad.status, 2);
-  EXPECT_CONTAINS(bad.out, "not found");
+  EXPECT_CONTAINS(bad.all(), "not found");
   const CliRun good = runCli("plugins --check " + std::string(MAVPLAN_BINARY_DIR) +
                              "/lib/mavplan/plugins/libmavplan_uniform_sampler.so");
-  EXPECT_EQ(good.status, 0) << good.out;
-  EXPECT_CONTAINS(good.out, "mavplan::UniformSampler");
+  EXPECT_EQ(good.status, 0) << good.all();
+  EXPECT_CONTAINS(good.all(), "mavplan::UniformSampler");
 }

@@ -3,8 +3,14 @@
 #include <mavplan/errors.hpp>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace mavplan::test {
@@ -33,6 +39,43 @@ std::string messageOf(F&& f) {
 
 inline std::string sourceConfig(const std::string& rel) {
   return std::string(MAVPLAN_SOURCE_DIR) + "/config/" + rel;
+}
+
+// One run of the built `mavplan` CLI.
+struct CliRun {
+  int status = -1;  // exit status, -1 if it did not exit normally
+  std::string out, err;
+  std::string all() const { return out + "\n" + err; }
+};
+
+inline CliRun runCli(const std::string& args) {
+  const std::string err_file =
+      std::string(MAVPLAN_TEST_DATA_DIR) + "/cli_stderr_" + std::to_string(::getpid()) + ".txt";
+  const std::string cmd = std::string(MAVPLAN_BINARY_DIR) + "/bin/mavplan " + args + " 2>" + err_file;
+  CliRun run;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return run;
+  std::array<char, 4096> buf{};
+  for (std::size_t n; (n = fread(buf.data(), 1, buf.size(), pipe)) > 0;) run.out.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream err(err_file);
+  run.err.assign(std::istreambuf_iterator<char>(err), {});
+  return run;
+}
+
+// A problem whose goal (8, 8, 8) sits inside a closed box shell: unreachable from the start.
+inline std::string enclosedGoalProblem(double resolution_m = 0.1) {
+  return "world:\n  bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n  resolution_m: " +
+         std::to_string(resolution_m) +
+         "\n  obstacles:\n"
+         "    - {type: box, center: [8, 8, 6.9], size: [2.4, 2.4, 0.2]}\n"
+         "    - {type: box, center: [8, 8, 9.1], size: [2.4, 2.4, 0.2]}\n"
+         "    - {type: box, center: [6.9, 8, 8], size: [0.2, 2.4, 2.4]}\n"
+         "    - {type: box, center: [9.1, 8, 8], size: [0.2, 2.4, 2.4]}\n"
+         "    - {type: box, center: [8, 6.9, 8], size: [2.4, 0.2, 2.4]}\n"
+         "    - {type: box, center: [8, 9.1, 8], size: [2.4, 0.2, 2.4]}\n"
+         "robot: {shape: sphere, radius_m: 0.2}\nstart: [1, 1, 1]\ngoal: [8, 8, 8]\n";
 }
 
 }  // namespace mavplan::test

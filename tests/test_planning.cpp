@@ -44,17 +44,6 @@ void expectSolvedAndFree(const PlanResult& r, const PlanningProblem& problem,
   EXPECT_TRUE(check.free) << r.planner_id << " on " << problem_file << ": " << check.describe();
 }
 
-// A closed box shell around (8, 8, 8): unreachable from outside.
-const char* kShell =
-    "world:\n  bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n  obstacles:\n"
-    "    - {type: box, center: [8, 8, 6.9], size: [2.4, 2.4, 0.2]}\n"
-    "    - {type: box, center: [8, 8, 9.1], size: [2.4, 2.4, 0.2]}\n"
-    "    - {type: box, center: [6.9, 8, 8], size: [0.2, 2.4, 2.4]}\n"
-    "    - {type: box, center: [9.1, 8, 8], size: [0.2, 2.4, 2.4]}\n"
-    "    - {type: box, center: [8, 6.9, 8], size: [2.4, 0.2, 2.4]}\n"
-    "    - {type: box, center: [8, 9.1, 8], size: [2.4, 0.2, 2.4]}\n"
-    "robot: {shape: sphere, radius_m: 0.2}\n";
-
 }  // namespace
 
 class EveryStockPlanner : public ::testing::TestWithParam<std::string> {};
@@ -142,8 +131,7 @@ TEST(Planning, OutOfBoundsEndpointsAreClearErrors) {
 }
 
 TEST(Planning, UnreachableGoalEndsAtTheTimeLimitUnsolved) {
-  const std::string file =
-      writeTestFile("unreachable.yaml", std::string(kShell) + "start: [1, 1, 1]\ngoal: [8, 8, 8]\n");
+  const std::string file = writeTestFile("unreachable.yaml", mavplan::test::enclosedGoalProblem());
   const PlanningProblem problem = loadProblem(file);
   for (const char* planner : {"rrtconnect", "rrtstar", "prmstar", "bitstar"}) {
     const PlanResult r = planWith(planner, problem, 0.3);

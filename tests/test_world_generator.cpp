@@ -40,24 +40,8 @@ std::string readFile(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-CliRun runCli(const std::string& args) {
-  const std::string err_file = std::string(MAVPLAN_TEST_DATA_DIR) + "/generate_stderr.txt";
-  const std::string cmd = std::string(MAVPLAN_BINARY_DIR) + "/bin/mavplan " + args + " 2>" + err_file;
-  CliRun run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buf{};
-  for (std::size_t n; (n = fread(buf.data(), 1, buf.size(), pipe)) > 0;) run.out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  run.err = readFile(err_file);
-  return run;
-}
+using mavplan::test::CliRun;
+using mavplan::test::runCli;
 
 // Start and goal must be inside the bounds and free by FCL (the loaded world) and by the
 // independent oracle reading the same file.
