@@ -22,7 +22,11 @@ const PlannerRegistry& registry() {
   return r;
 }
 
-PlanResult planWith(const std::string& planner, const PlanningProblem& problem, double time_limit_s = 5.0) {
+// Planners that stop at their first solution get a generous limit (sanitizer builds run A*
+// ~20x slower); anytime instances would use all of it, so they get a short one.
+PlanResult planWith(const std::string& planner, const PlanningProblem& problem, double time_limit_s = 0.0) {
+  if (time_limit_s == 0.0)
+    time_limit_s = registry().planner(planner).termination == Termination::FirstSolution ? 60.0 : 2.0;
   PlanRequest request;
   request.planner_id = planner;
   request.time_limit_s = time_limit_s;
