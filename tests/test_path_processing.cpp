@@ -17,10 +17,12 @@
 #include <sstream>
 
 #include "analytic_world.hpp"
+#include "scene.hpp"
 #include "test_helpers.hpp"
 
 using namespace mavplan;
 using mavplan::test::AnalyticWorld;
+using mavplan::test::Scene;
 using mavplan::test::sourceConfig;
 using mavplan::test::writeTestFile;
 
@@ -97,26 +99,7 @@ double maxTurnDeg(const Path3& curve) {
 const Path3 kUneven = {Vec3(0, 0, 0),   Vec3(0.2, 0, 0), Vec3(0.4, 0.1, 0), Vec3(1, 2, 0.5), Vec3(5, 2.5, 1),
                        Vec3(5.2, 3, 3), Vec3(2, 6, 2),   Vec3(2.5, 6.4, 2), Vec3(7, 7, 0)};
 
-// ---- Scenes: the same obstacles in FclWorld (what smoothing checks) and the oracle.
-
-struct Scene {
-  explicit Scene(const Aabb& b) : world(std::make_shared<FclWorld>(0.1)), bounds(b) { truth.bounds = b; }
-  void addBox(const Vec3& c, const Vec3& s) {
-    world->addBox(c, s);
-    truth.addBox(c, s);
-  }
-  void addSphere(const Vec3& c, double r) {
-    world->addSphere(c, r);
-    truth.addSphere(c, r);
-  }
-  void addCylinder(const Vec3& c, double r, double h) {
-    world->addCylinder(c, r, h);
-    truth.addCylinder(c, r, h);
-  }
-  std::shared_ptr<FclWorld> world;
-  AnalyticWorld truth;
-  Aabb bounds;
-};
+// ---- Scenes: mavplan::test::Scene (scene.hpp) holds the obstacles in FclWorld and the oracle.
 
 Aabb cube(double size) {
   Aabb b;

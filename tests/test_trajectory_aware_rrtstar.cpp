@@ -27,6 +27,7 @@
 #include <random>
 
 #include "analytic_world.hpp"
+#include "scene.hpp"
 #include "test_helpers.hpp"
 #include "trajectory_aware_sampler.hpp"
 
@@ -34,28 +35,10 @@ using namespace mavplan;
 namespace ob = ompl::base;
 using mavplan::test::AnalyticWorld;
 using mavplan::test::messageOf;
+using mavplan::test::Scene;
 using mavplan::test::writeTestFile;
 
 namespace {
-
-// The same obstacles in FclWorld (what the planner sees) and the analytic oracle.
-struct Scene {
-  Scene() : world(std::make_shared<FclWorld>(0.1)) {
-    bounds.max = Vec3::Constant(10);
-    truth.bounds = bounds;
-  }
-  void addBox(const Vec3& c, const Vec3& s) {
-    world->addBox(c, s);
-    truth.addBox(c, s);
-  }
-  void addSphere(const Vec3& c, double r) {
-    world->addSphere(c, r);
-    truth.addSphere(c, r);
-  }
-  std::shared_ptr<FclWorld> world;
-  AnalyticWorld truth;
-  Aabb bounds;
-};
 
 // Obstacles on and beside the straight line (1, 5, 5) -> (9, 5, 5), with wide free space around.
 Scene lineScene() {
