@@ -2,6 +2,7 @@ configure_file(include/mavplan/version.hpp.in ${PROJECT_BINARY_DIR}/include/mavp
 
 # The core: plugin loader, config, registry, collision checking, planning. No PCL here.
 add_library(mavplan_framework SHARED
+  src/clock.cpp
   src/config.cpp
   src/drone.cpp
   src/bspline.cpp
@@ -15,6 +16,7 @@ add_library(mavplan_framework SHARED
   src/plugin_kind.cpp
   src/registry.cpp
   src/sampler_usage.cpp
+  src/svg.cpp
   src/world.cpp
   src/world_generator.cpp
 )

@@ -32,6 +32,11 @@
 
 namespace mavplan {
 
+ClockPtr DroneInterface::clock() const {
+  static const ClockPtr wall_clock = std::make_shared<ScaledClock>(1.0);
+  return wall_clock;
+}
+
 const char* toString(PlatformState state) {
   switch (state) {
     case PlatformState::Disarmed:

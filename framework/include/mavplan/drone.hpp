@@ -2,12 +2,16 @@
 // Plugin kind "drone": the vehicle. Modelled on aerostack2's platform: public non-virtual
 // methods enforce the platform state machine, and implementations fill in protected hooks,
 // so no backend can accept a velocity command while landed or skip the emergency state.
+#include <mavplan/clock.hpp>
 #include <mavplan/geometry.hpp>
 #include <mavplan/map.hpp>
 
 #include <functional>
+#include <limits>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace mavplan {
 
@@ -26,6 +30,30 @@ struct VelocityCommand {
   double stamp_s = 0.0;
   Vec3 velocity_mps = Vec3::Zero();
   double yaw_rate_rps = 0.0;
+};
+
+// What only a simulator knows: collisions of the real body with the real obstacles. A real
+// vehicle has no ground truth (groundTruth() returns nullopt).
+struct GroundTruth {
+  std::size_t collisions = 0;  // contact events: body entering an obstacle, counted once per entry
+  double min_clearance_m = std::numeric_limits<double>::infinity();  // body surface to any obstacle
+  double clearance_m = std::numeric_limits<double>::infinity();      // the same, now
+};
+
+// The true world, for pictures of a flight: static obstacles and where moving ones have been.
+struct WorldSketch {
+  struct Shape {
+    enum class Type { Box, Sphere, Cylinder };  // cylinders are vertical
+    Type type = Type::Box;
+    Vec3 center = Vec3::Zero();
+    Vec3 size_m = Vec3::Zero();  // Box: full edge lengths
+    double radius_m = 0.0;       // Sphere, Cylinder
+    double height_m = 0.0;       // Cylinder
+  };
+  Aabb bounds;
+  std::vector<Shape> static_obstacles;
+  std::vector<Shape> moving_obstacles;           // as they are now
+  std::vector<std::vector<Vec3>> moving_tracks;  // centre positions recorded so far, one per obstacle
 };
 
 class DroneInterface {
@@ -47,6 +75,19 @@ class DroneInterface {
   bool sendVelocity(const VelocityCommand& command);
 
   PlatformState state() const;
+
+  // The clock odometry and cloud stamps are on. Default: the wall clock.
+  virtual ClockPtr clock() const;
+
+  // Simulators override these; a real vehicle keeps the defaults (nullopt).
+  virtual std::optional<GroundTruth> groundTruth() const { return std::nullopt; }
+  virtual std::optional<WorldSketch> worldSketch() const { return std::nullopt; }
+
+  // Starts / stops streaming odometry and clouds to the callbacks (backend threads). start()
+  // is called after the callbacks are set and before arm(); stop() is idempotent and joins the
+  // backend's threads, after which no callback runs. Defaults do nothing.
+  virtual void start() {}
+  virtual void stop() {}
 
   // Callbacks are set before start() and invoked from the backend's threads.
   void setCloudCallback(CloudCallback callback) { cloud_callback_ = std::move(callback); }
