@@ -237,4 +237,21 @@ std::string ConfigNode::resolvePath(const std::string& path) const {
   return (base / p).lexically_normal().string();
 }
 
+ParamValues readPluginParams(const std::optional<ConfigNode>& params, const std::vector<ParamSpec>& specs) {
+  ParamValues values = defaultParamValues(specs);
+  if (!params) return values;
+  std::vector<std::string> names;
+  for (const auto& spec : specs) names.push_back(spec.name);
+  params->allowOnly(names);
+  for (const auto& [key, value] : params->items()) {
+    for (const auto& spec : specs) {
+      if (spec.name != key) continue;
+      auto parsed = parseParamValue(spec, value.scalarText());
+      if (auto error = std::get_if<std::string>(&parsed)) value.fail(*error);
+      values.set(key, std::get<ParamValue>(parsed));
+    }
+  }
+  return values;
+}
+
 }  // namespace mavplan

@@ -173,21 +173,7 @@ PlannerRegistry PlannerRegistry::fromNode(const ConfigNode& root,
       } catch (const PluginError& e) {
         type_node.fail(e.what());
       }
-      const auto& specs = inst.entry.cls->params;
-      inst.params = defaultParamValues(specs);
-      if (auto params = node.optional("params")) {
-        std::vector<std::string> names;
-        for (const auto& s : specs) names.push_back(s.name);
-        params->allowOnly(names);
-        for (const auto& [key, value] : params->items()) {
-          for (const auto& spec : specs) {
-            if (spec.name != key) continue;
-            auto parsed = parseParamValue(spec, value.scalarText());
-            if (auto err = std::get_if<std::string>(&parsed)) value.fail(*err);
-            inst.params.set(key, std::get<ParamValue>(parsed));
-          }
-        }
-      }
+      inst.params = readPluginParams(node.optional("params"), inst.entry.cls->params);
       registry.samplers_.push_back(std::move(inst));
     }
   }

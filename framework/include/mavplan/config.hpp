@@ -5,6 +5,7 @@
 // Unknown keys are errors, never ignored (MoveIt's silent typos are what we avoid).
 #include <mavplan/errors.hpp>
 #include <mavplan/geometry.hpp>
+#include <mavplan/params.hpp>
 
 #include <yaml-cpp/yaml.h>
 
@@ -86,5 +87,10 @@ class ConfigNode {
 
 // Formats a list for messages: "a, b, c".
 std::string joinList(const std::vector<std::string>& items);
+
+// A plugin's `params:` map checked against its declared specs: unknown names list the valid
+// ones, values are type- and range-checked, undeclared ones get their defaults. Errors carry
+// file:line:col. `params` may be absent (all defaults).
+ParamValues readPluginParams(const std::optional<ConfigNode>& params, const std::vector<ParamSpec>& specs);
 
 }  // namespace mavplan
