@@ -1,0 +1,24 @@
+# The simulator: a static library (tests and mavplan_sim_bench link it) and the plugin module.
+find_package(embree 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(mavplan_sim STATIC
+  src/world.cpp
+  src/lidar.cpp
+  src/vehicle.cpp
+  src/ground_truth.cpp
+  src/params.cpp
+  src/sim_drone.cpp)
+target_include_directories(mavplan_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(mavplan_sim SYSTEM PRIVATE ${EMBREE_INCLUDE_DIRS})
+target_link_libraries(mavplan_sim PUBLIC mavplan::framework PRIVATE ${EMBREE_LIBRARY} Threads::Threads)
+# Hidden like a plugin's own code, since the plugin module links it in.
+set_target_properties(mavplan_sim PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+
+mavplan_add_plugin(mavplan_drone_sim SOURCES src/plugin.cpp LIBRARIES mavplan_sim)
+
+add_executable(mavplan_sim_bench bench/sim_bench.cpp)
+target_link_libraries(mavplan_sim_bench PRIVATE mavplan_sim)

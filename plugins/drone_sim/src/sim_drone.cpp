@@ -1,0 +1,341 @@
+// mavplan::SimDrone.
+//
+// Threads and locking protocol
+// ----------------------------
+// Two kinds of threads touch a SimDrone: the one sim thread (started by start(), joined by
+// stop()) and callers of the public API (the executive's threads, a test).
+//
+// `mutex_` guards everything both sides use: the platform mode of the sim (`mode`, take-off
+// target), the last velocity command and when it arrived, the vehicle state, the collision
+// monitor, the moving-obstacle tracks, and the `stop_requested` / `running` flags. The sim
+// thread holds it while it steps the physics (a few microseconds per step) and never while it
+// ray casts or runs a callback, so a callback may call sendVelocity() or groundTruth().
+//
+// The sim thread alone owns the Lidar (the Embree scene) and the odometry noise generator.
+//
+// The sim thread sleeps on `wake_` through Clock::waitUntil until the next event on the sim
+// schedule (physics step, odometry, scan) or until stop() sets `stop_requested`: no busy
+// waiting. onTakeOff()/onLand() sleep on `done_` until the sim thread reports the manoeuvre
+// finished (or an emergency or stop() ends it). Events missed because the wall clock ran ahead
+// (a slow scan at a high real-time factor) are skipped, never queued: the physics catches up
+// in fixed steps, odometry and scans resume at the next slot.
+#include "gaussian.hpp"
+
+#include <mavplan/errors.hpp>
+#include <mavplan/sim/ground_truth.hpp>
+#include <mavplan/sim/sim_drone.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+namespace mavplan::sim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTakeOffTolerance_m = 0.05;  // within this of the altitude, and
+constexpr double kSettledSpeed_mps = 0.1;     // slower than this: take-off is done
+
+enum class Mode { Landed, TakingOff, Flying, Landing, Emergency };
+
+WorldSketch::Shape toSketch(const Shape& s) {
+  WorldSketch::Shape out;
+  out.type = s.type == Shape::Type::Box      ? WorldSketch::Shape::Type::Box
+             : s.type == Shape::Type::Sphere ? WorldSketch::Shape::Type::Sphere
+                                             : WorldSketch::Shape::Type::Cylinder;
+  out.center = s.center;
+  out.size_m = s.size_m;
+  out.radius_m = s.radius_m;
+  out.height_m = s.height_m;
+  return out;
+}
+
+// Next slot of a periodic schedule strictly after `now` (missed slots are skipped).
+double nextSlot(double slot, double period, double now) {
+  if (slot > now) return slot;
+  return slot + period * (std::floor((now - slot) / period) + 1.0);
+}
+
+}  // namespace
+
+struct SimDrone::Impl {
+  SimDroneConfig config;
+  World world;
+  std::unique_ptr<Lidar> lidar;  // sim thread only (after construction)
+  // After the lidar, so the scene build (up to a second for a big forest in a sanitizer build)
+  // does not pass as simulated time.
+  std::shared_ptr<ScaledClock> clock;
+  Gaussian odometry_noise;  // sim thread only
+
+  mutable std::mutex mutex;
+  std::condition_variable wake;  // the sim thread waits on it
+  std::condition_variable done;  // onTakeOff / onLand wait on it
+  bool stop_requested = false;
+  bool running = false;
+  bool started = false;
+  Mode mode = Mode::Landed;
+  double target_altitude_m = 0.0;
+  VelocityCommand command;
+  double command_received_s = -1e300;
+  Vehicle vehicle;
+  CollisionMonitor monitor;
+  double t_phys_s = 0.0;
+  std::vector<std::vector<Vec3>> tracks;
+  std::thread thread;
+
+  Impl(const SimDroneConfig& c, World w)
+      : config(c),
+        world(std::move(w)),
+        lidar(c.lidar_enabled ? std::make_unique<Lidar>(world, c.lidar, c.seed ^ 0x6C69646172ULL) : nullptr),
+        clock(std::make_shared<ScaledClock>(c.real_time_factor)),
+        odometry_noise(c.seed ^ 0x6F646F6D65747279ULL),
+        vehicle(c.vehicle, initialState(c)),
+        monitor(world, c.body_radius_m),
+        tracks(world.moving_obstacles.size()) {
+    if (!(c.physics_rate_hz > 0 && c.odometry_rate_hz > 0 && c.lidar_rate_hz > 0 && c.track_interval_s > 0))
+      throw std::invalid_argument("SimDrone: rates and track_interval_s must be > 0");
+    if (!(c.body_radius_m > 0 && c.command_timeout_s > 0 && c.takeoff_speed_mps > 0 && c.land_speed_mps > 0))
+      throw std::invalid_argument("SimDrone: body radius, command timeout and climb speeds must be > 0");
+  }
+
+  static VehicleState initialState(const SimDroneConfig& c) {
+    VehicleState s;
+    s.position = c.start_position;
+    s.yaw_rad = c.start_yaw_rad;
+    return s;
+  }
+
+  bool airborne(Mode m) const { return m == Mode::TakingOff || m == Mode::Flying || m == Mode::Landing; }
+
+  // One physics step at t_phys_s -> t_phys_s + dt. Caller holds `mutex`.
+  void stepLocked(double dt) {
+    const double ground_z = config.start_position.z();
+    const VehicleState& s = vehicle.state();
+    const double t = t_phys_s + dt;
+    Vec3 v_cmd = Vec3::Zero();
+    double yaw_cmd = 0.0;
+    bool move = true;
+    switch (mode) {
+      case Mode::Landed:
+        move = false;
+        break;
+      case Mode::TakingOff:
+        // A proportional climb capped at the take-off speed: slows down onto the altitude.
+        v_cmd.z() = std::clamp(2.0 * (target_altitude_m - s.position.z()), -config.takeoff_speed_mps,
+                               config.takeoff_speed_mps);
+        break;
+      case Mode::Flying:
+        // Like a real autopilot's offboard timeout: no fresh command, brake to a hover.
+        if (t - command_received_s <= config.command_timeout_s) {
+          v_cmd = command.velocity_mps;
+          yaw_cmd = command.yaw_rate_rps;
+        }
+        break;
+      case Mode::Landing:
+        v_cmd.z() = -std::clamp(2.0 * (s.position.z() - ground_z), 0.2, config.land_speed_mps);
+        break;
+      case Mode::Emergency:
+        // Hover where it is (or stay on the ground if it never left it).
+        move = s.position.z() > ground_z + 1e-6 || s.velocity_mps.norm() > 0.0;
+        break;
+    }
+    if (move) vehicle.step(dt, v_cmd, yaw_cmd);
+    t_phys_s = t;
+    const VehicleState& n = vehicle.state();
+
+    if (mode == Mode::TakingOff && std::abs(target_altitude_m - n.position.z()) < kTakeOffTolerance_m &&
+        n.velocity_mps.norm() < kSettledSpeed_mps) {
+      mode = Mode::Flying;
+      command = VelocityCommand{};
+      command_received_s = t;  // hover from here until the first command
+      done.notify_all();
+    } else if (mode == Mode::Landing && n.position.z() <= ground_z + 1e-3) {
+      VehicleState on_ground = n;
+      on_ground.position.z() = ground_z;
+      on_ground.velocity_mps.setZero();
+      on_ground.yaw_rate_rps = 0.0;
+      vehicle.setState(on_ground);
+      mode = Mode::Landed;
+      done.notify_all();
+    }
+    // Ground truth while off the ground; the ground itself only counts in free flight (take-off
+    // and landing touch it by design).
+    const bool flying_free = mode == Mode::Flying || (mode == Mode::Emergency && move);
+    if (airborne(mode) || flying_free) monitor.update(vehicle.state().position, t, flying_free);
+  }
+
+  void run() {
+    const double dt = 1.0 / config.physics_rate_hz;
+    const double odom_period = 1.0 / config.odometry_rate_hz, scan_period = 1.0 / config.lidar_rate_hz;
+    double next_odom, next_scan, next_track;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      t_phys_s = clock->now_s();
+      next_odom = next_scan = next_track = t_phys_s;
+    }
+    while (true) {
+      VehicleState state;
+      double stamp;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        const double t_next = std::min({t_phys_s + dt, next_odom, config.lidar_enabled ? next_scan : 1e300});
+        if (clock->waitUntil(wake, lock, t_next, [this] { return stop_requested; })) break;
+        const double now = clock->now_s();
+        while (t_phys_s + dt <= now) stepLocked(dt);
+        if (next_track <= t_phys_s) {
+          for (std::size_t i = 0; i < world.moving_obstacles.size(); ++i)
+            tracks[i].push_back(motionPosition(world.moving_obstacles[i].motion, t_phys_s));
+          next_track = nextSlot(next_track, config.track_interval_s, t_phys_s);
+        }
+        state = vehicle.state();
+        stamp = t_phys_s;
+      }
+      const double now = stamp;
+      if (next_odom <= now) {
+        Odometry odom;
+        odom.stamp_s = stamp;
+        odom.pose = state.pose();
+        for (int i = 0; i < 3; ++i) {
+          odom.pose.position[i] += odometry_noise.next(config.odometry_position_noise_m);
+          odom.velocity_mps[i] =
+              state.velocity_mps[i] + odometry_noise.next(config.odometry_velocity_noise_mps);
+        }
+        odom.yaw_rate_rps = state.yaw_rate_rps;
+        publishOdometry(odom);
+        next_odom = nextSlot(next_odom, odom_period, now);
+      }
+      if (lidar && next_scan <= now) {
+        lidar->setTime(stamp);
+        const Pose body = state.pose();
+        Pose sensor;
+        sensor.position = body.position + body.orientation * config.lidar_offset.position;
+        sensor.orientation = body.orientation * config.lidar_offset.orientation;
+        publishCloud(lidar->scan(sensor, stamp), sensor);
+        next_scan = nextSlot(next_scan, scan_period, now);
+      }
+    }
+  }
+
+  // Set by SimDrone's constructor: the base class's publish functions.
+  std::function<void(const Odometry&)> publishOdometry;
+  std::function<void(const PointCloud&, const Pose&)> publishCloud;
+};
+
+SimDrone::SimDrone(const SimDroneConfig& config, World world)
+    : impl_(std::make_unique<Impl>(config, std::move(world))) {
+  impl_->publishOdometry = [this](const Odometry& o) { DroneInterface::publishOdometry(o); };
+  impl_->publishCloud = [this](const PointCloud& c, const Pose& p) { DroneInterface::publishCloud(c, p); };
+}
+
+SimDrone::SimDrone(const ParamValues& params)
+    : SimDrone(simDroneConfigFromParams(params),
+               params.getString("world_file").empty()
+                   ? World{}
+                   : loadWorldFile(params.getString("world_file"), std::uint64_t(params.getInt("seed")))) {}
+
+SimDrone::~SimDrone() { stop(); }
+
+ClockPtr SimDrone::clock() const { return impl_->clock; }
+
+void SimDrone::start() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (impl_->started) return;
+  impl_->started = true;
+  impl_->running = true;
+  Impl* d = impl_.get();
+  impl_->thread = std::thread([d] {
+    try {
+      d->run();
+    } catch (const std::exception& e) {
+      std::cerr << "SimDrone: simulation stopped: " << e.what() << "\n";
+    }
+    std::lock_guard<std::mutex> lock(d->mutex);
+    d->running = false;
+    d->done.notify_all();
+  });
+}
+
+void SimDrone::stop() {
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    if (!impl_->started) return;  // nothing to stop; start() still works
+    impl_->stop_requested = true;
+    impl_->wake.notify_all();
+    impl_->done.notify_all();
+  }
+  if (impl_->thread.joinable()) impl_->thread.join();
+}
+
+std::optional<GroundTruth> SimDrone::groundTruth() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->monitor.truth();
+}
+
+std::optional<WorldSketch> SimDrone::worldSketch() const {
+  WorldSketch sketch;
+  const World& w = impl_->world;
+  sketch.bounds = w.bounds;
+  for (const Shape& s : w.static_obstacles) sketch.static_obstacles.push_back(toSketch(s));
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  for (const MovingObstacle& m : w.moving_obstacles)
+    sketch.moving_obstacles.push_back(toSketch(m.at(impl_->t_phys_s)));
+  sketch.moving_tracks = impl_->tracks;
+  return sketch;
+}
+
+VehicleState SimDrone::trueState() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->vehicle.state();
+}
+
+const World& SimDrone::world() const { return impl_->world; }
+const SimDroneConfig& SimDrone::config() const { return impl_->config; }
+
+bool SimDrone::onArm() { return true; }
+bool SimDrone::onDisarm() { return true; }
+
+bool SimDrone::onTakeOff(double altitude_m) {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  Impl& d = *impl_;
+  if (!d.running || d.stop_requested || d.mode != Mode::Landed) return false;
+  if (!std::isfinite(altitude_m) || altitude_m <= d.config.start_position.z() + kTakeOffTolerance_m)
+    return false;
+  d.mode = Mode::TakingOff;
+  d.target_altitude_m = altitude_m;
+  d.wake.notify_all();
+  d.done.wait(lock, [&] { return d.mode != Mode::TakingOff || d.stop_requested || !d.running; });
+  return d.mode == Mode::Flying;
+}
+
+bool SimDrone::onLand() {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  Impl& d = *impl_;
+  if (!d.running || d.stop_requested || d.mode != Mode::Flying) return false;
+  d.mode = Mode::Landing;
+  d.wake.notify_all();
+  d.done.wait(lock, [&] { return d.mode != Mode::Landing || d.stop_requested || !d.running; });
+  return d.mode == Mode::Landed;
+}
+
+void SimDrone::onEmergencyStop() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->mode = Mode::Emergency;
+  impl_->done.notify_all();
+}
+
+bool SimDrone::onSendVelocity(const VelocityCommand& command) {
+  if (!command.velocity_mps.allFinite() || !std::isfinite(command.yaw_rate_rps)) return false;
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  // Ignored once landing or an emergency has begun (see drone.cpp).
+  if (impl_->mode != Mode::Flying) return false;
+  impl_->command = command;
+  impl_->command_received_s = impl_->clock->now_s();
+  return true;
+}
+
+}  // namespace mavplan::sim
