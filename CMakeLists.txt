@@ -52,18 +52,20 @@ find_package(CLI11 REQUIRED)
 # and takes seconds to run. We need only a few PCL libraries, so locate them directly.
 find_path(PCL_INCLUDE_DIRS pcl/point_types.h PATH_SUFFIXES pcl-1.13 pcl-1.12 pcl-1.11 REQUIRED)
 set(PCL_LIBRARIES "")
-foreach(component common io)
+foreach(component common io filters segmentation sample_consensus search kdtree)
   find_library(PCL_${component}_LIBRARY pcl_${component} REQUIRED)
   list(APPEND PCL_LIBRARIES ${PCL_${component}_LIBRARY})
 endforeach()
 
 include(cmake/MavplanPlugin.cmake)
+include(cmake/MavplanInstall.cmake)  # mavplan_install_library()
 
 add_subdirectory(framework)
 add_subdirectory(planners)
 add_subdirectory(samplers)
 add_subdirectory(plugins)
 add_subdirectory(examples)
+include(cmake/MavplanPackage.cmake)  # install rules + the CMake package (after every target)
 
 include(CTest)
 if(BUILD_TESTING)

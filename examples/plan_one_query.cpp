@@ -2,6 +2,10 @@
 // file, plan once with the paper's improved RRT*, and print the smoothed path.
 //
 //   build/bin/plan_one_query [PROBLEM.yaml] [PLANNER_ID]
+//
+// Built in tree with mavplan, or against an installed mavplan (see examples/CMakeLists.txt):
+//   cmake -S examples -B build-example -DCMAKE_PREFIX_PATH=$HOME/mavplan && cmake --build build-example
+// The installed build uses the installed registry (<prefix>/share/mavplan/config/planners.yaml).
 #include <mavplan/planning.hpp>
 
 #include <ompl/util/Console.h>
@@ -22,7 +26,8 @@ int main(int argc, char** argv) {
     const auto result = mavplan::plan(registry, problem, request);
     std::cout << result.planner_id << ": " << (result.solved ? "solved" : "not solved") << " in "
               << result.time_s * 1e3 << " ms, smoothed length " << result.metrics.smoothed_length_m << " m\n";
-    for (const auto& p : result.smoothed_waypoints) std::cout << p.x() << " " << p.y() << " " << p.z() << "\n";
+    for (const auto& p : result.smoothed_waypoints)
+      std::cout << p.x() << " " << p.y() << " " << p.z() << "\n";
     return result.solved ? 0 : 1;
   } catch (const mavplan::Error& e) {
     std::cerr << "error: " << e.what() << "\n";

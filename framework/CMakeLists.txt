@@ -32,12 +32,46 @@ target_compile_definitions(mavplan_framework PRIVATE
   MAVPLAN_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # World and problem files (YAML primitives, OctoMap, PCD). Separate so only it links PCL.
-add_library(mavplan_world_io SHARED src/world_loader.cpp src/pcd_loader.cpp)
+add_library(mavplan_world_io SHARED src/world_loader.cpp src/pcd_loader.cpp src/map_file.cpp)
 add_library(mavplan::world_io ALIAS mavplan_world_io)
 target_link_libraries(mavplan_world_io PUBLIC mavplan_framework PRIVATE ${OCTOMAP_LIBRARIES} ${PCL_LIBRARIES})
 target_include_directories(mavplan_world_io PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_include_directories(mavplan_world_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+# map_file.cpp reads bzip2-compressed scan graphs (liboctomap's example scan.dat.bz2).
+find_package(BZip2 REQUIRED)
+target_link_libraries(mavplan_world_io PRIVATE BZip2::BZip2)
 
 add_executable(mavplan cli/main.cpp cli/cmd_plugins.cpp cli/cmd_bench.cpp cli/cmd_plan.cpp cli/cmd_planners.cpp cli/cmd_generate.cpp
   cli/json_output.cpp)
+# `mavplan bench` (kind: planning); see framework/cli/cmd_bench.hpp.
+target_sources(mavplan PRIVATE cli/cmd_bench_spec.cpp cli/cmd_bench_run.cpp cli/cmd_bench_pool.cpp
+  cli/cmd_bench_output.cpp cli/cmd_bench_summary.cpp cli/cmd_bench_ompl_log.cpp cli/cmd_bench_plot_planning.cpp)
+# SVG plots (box/strip, curves, histogram) for every bench kind: cli/cmd_bench_plots.hpp.
+add_library(mavplan_bench_plots STATIC cli/cmd_bench_plots.cpp)
+target_link_libraries(mavplan_bench_plots PUBLIC mavplan_framework)
+target_include_directories(mavplan_bench_plots PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(mavplan PRIVATE mavplan_bench_plots)
 target_link_libraries(mavplan PRIVATE mavplan_world_io nlohmann_json::nlohmann_json CLI11::CLI11)
+# Installed (and exported as mavplan::framework, mavplan::world_io): see cmake/MavplanInstall.cmake.
+mavplan_install_library(mavplan_framework)
+mavplan_install_library(mavplan_world_io)
+install(TARGETS mavplan RUNTIME DESTINATION ${MAVPLAN_INSTALL_BINDIR})
+add_subdirectory(perception)
+add_subdirectory(executive)
+# `mavplan fly` (the replanning executive, issue 5).
+target_sources(mavplan PRIVATE cli/cmd_fly.cpp)
+target_link_libraries(mavplan PRIVATE mavplan_executive)
+mavplan_install_library(mavplan_executive)  # the installed CLI needs it (idempotent)
+# The mapping benchmark (kind: mapping): a library so `mavplan bench` can dispatch to it, and a
+# standalone program. See docs/bench/mapping/README.md.
+add_library(mavplan_bench_mapping STATIC cli/bench_mapping.cpp)
+target_link_libraries(mavplan_bench_mapping PUBLIC mavplan_world_io mavplan_perception)
+add_executable(mavplan_map_bench bench/map_bench_main.cpp)
+target_link_libraries(mavplan_map_bench PRIVATE mavplan_bench_mapping)
+# `mavplan bench` dispatches `kind: mapping` files to it (framework/cli/cmd_bench.cpp).
+target_link_libraries(mavplan PRIVATE mavplan_bench_mapping)
+target_compile_definitions(mavplan PRIVATE MAVPLAN_HAVE_MAPPING_BENCH)
+# `mavplan bench` kind: mission (flights as child `mavplan fly` processes; cli/cmd_bench_mission.hpp).
+target_sources(mavplan PRIVATE cli/cmd_bench_mission.cpp)
+target_compile_definitions(mavplan PRIVATE MAVPLAN_HAVE_MISSION_BENCH)
+target_compile_definitions(mavplan_map_bench PRIVATE MAVPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

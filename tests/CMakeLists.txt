@@ -34,10 +34,24 @@ mavplan_test(test_drone test_drone.cpp)
 mavplan_test(test_cli test_cli.cpp)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_cli mavplan)
+# `mavplan bench` end to end; needs ompl_benchmark_statistics (ompl-demos) and python3.
+mavplan_test(test_bench test_bench.cpp)
+add_dependencies(test_bench mavplan test_abort_planner mavplan_ompl_planners mavplan_uniform_sampler)
+mavplan_test(test_bench_mission test_bench_mission.cpp)
+add_dependencies(test_bench_mission mavplan mavplan_drone_sim mavplan_map_rtree mavplan_map_ringbuffer
+  mavplan_map_octomap mavplan_ompl_planners)
 mavplan_test(test_world_generator test_world_generator.cpp)
 add_dependencies(test_world_generator mavplan)  # runs the CLI too
 mavplan_test(test_ellipsoid_sampler test_ellipsoid_sampler.cpp)
 add_dependencies(test_ellipsoid_sampler mavplan_ellipsoid_sampler mavplan_ompl_planners)
+# Map backends (plugins/map_*): one conformance suite over every backend, file filling, and the
+# closed-form voxel tests against FCL.
+mavplan_test(test_map_conformance test_map_conformance.cpp)
+add_dependencies(test_map_conformance mavplan_map_rtree mavplan_map_ringbuffer mavplan_map_octomap)
+mavplan_test(test_map_file test_map_file.cpp)
+add_dependencies(test_map_file mavplan_map_rtree)
+mavplan_test(test_voxel_geometry test_voxel_geometry.cpp)
+target_include_directories(test_voxel_geometry PRIVATE ${PROJECT_SOURCE_DIR})
 mavplan_test(test_astar test_astar.cpp)
 add_dependencies(test_astar mavplan_astar)
 mavplan_test(test_path_processing test_path_processing.cpp)
@@ -48,3 +62,34 @@ mavplan_test(test_trajectory_aware_rrtstar test_trajectory_aware_rrtstar.cpp
 target_include_directories(test_trajectory_aware_rrtstar PRIVATE ${PROJECT_SOURCE_DIR}/planners/trajectory_aware_rrtstar)
 add_dependencies(test_trajectory_aware_rrtstar mavplan_trajectory_aware_rrtstar mavplan_ellipsoid_sampler
   mavplan_ompl_planners)
+# Replanning executive (issue 5).
+mavplan_test(test_estimator test_estimator.cpp)
+target_link_libraries(test_estimator PRIVATE mavplan_executive)
+mavplan_test(test_command_generator test_command_generator.cpp)
+target_link_libraries(test_command_generator PRIVATE mavplan_executive)
+mavplan_test(test_motion_tracker test_motion_tracker.cpp)
+target_link_libraries(test_motion_tracker PRIVATE mavplan_executive)
+# Perception cloud pipeline (issue 4).
+mavplan_test(test_cloud_pipeline test_cloud_pipeline.cpp)
+target_link_libraries(test_cloud_pipeline PRIVATE mavplan_perception)
+mavplan_test(test_executive test_executive.cpp)
+target_link_libraries(test_executive PRIVATE mavplan_executive)
+add_dependencies(test_executive mavplan_ompl_planners)
+# The simulator (plugins/drone_sim): its library, and the plugin module for the catalog test.
+foreach(t test_sim_world test_sim_lidar test_sim_vehicle test_sim_drone)
+  mavplan_test(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE mavplan_sim)
+endforeach()
+add_dependencies(test_sim_drone mavplan_drone_sim)
+# Plugin SDK (issue 7): install to a temporary prefix, build examples/ out of tree against it,
+# run them through the installed CLI. Release-type builds only: the examples are built without
+# sanitizers, which cannot link against a sanitized framework.
+if(MAVPLAN_SANITIZE STREQUAL "")
+  add_test(NAME sdk_install_and_examples
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/test_sdk.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sdk_install_and_examples PROPERTIES TIMEOUT 1200 LABELS sdk)
+endif()
+mavplan_test(test_fly test_fly.cpp)
+target_link_libraries(test_fly PRIVATE mavplan_executive nlohmann_json::nlohmann_json)
+add_dependencies(test_fly mavplan_drone_sim mavplan_map_rtree mavplan_ompl_planners mavplan_trajectory_aware_rrtstar
+  mavplan_ellipsoid_sampler mavplan_uniform_sampler mavplan_astar)

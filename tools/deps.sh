@@ -7,6 +7,9 @@ PACKAGES=(
   libompl-dev libfcl-dev liboctomap-dev libpcl-dev libeigen3-dev libyaml-cpp-dev
   nlohmann-json3-dev libcli11-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  ompl-demos python3   # ompl_benchmark_statistics: the bench's OMPL logs -> SQLite (test_bench)
+  libembree-dev
+  libbz2-dev bzip2
 )
 
 missing=()

@@ -1,297 +1,344 @@
-// `mavplan bench`: comparative planning runs (planners x problems x runs) with a CSV of every
-// run and a Markdown summary. The paper's Table 1 is config/bench/table1.yaml.
+// `mavplan bench BENCH.yaml`: comparative runs, dispatched on the file's `kind`:
+//   planning (default)  this file and cmd_bench_*.cpp
+//   mapping             mavplan::bench::runMappingBench (bench_mapping.hpp), compiled in when
+//                       the build defines MAVPLAN_HAVE_MAPPING_BENCH (framework/CMakeLists.txt)
+//   mission             runMissionBench (cmd_bench_mission.hpp, over the executive's
+//                       runMission), when the build defines MAVPLAN_HAVE_MISSION_BENCH
+// plus `mavplan bench merge DIR... --out DIR` and the hidden per-run `mavplan bench-run`.
+#include "cmd_bench.hpp"
+
 #include "commands.hpp"
 
 #include <mavplan/config.hpp>
-#include <mavplan/planning.hpp>
 
 #include <ompl/util/Console.h>
 
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <new>
 #include <sstream>
+
+#ifdef MAVPLAN_HAVE_MAPPING_BENCH
+#include "bench_mapping.hpp"
+#endif
+#ifdef MAVPLAN_HAVE_MISSION_BENCH
+#include "cmd_bench_mission.hpp"  // missions x seeds x planners/maps over runMission()
+#endif
 
 namespace mavplan::cli {
 
 namespace fs = std::filesystem;
+using namespace bench;
 
 namespace {
 
 struct BenchOptions {
   std::string file;
   std::string out;
-  int runs = 0;  // 0: the file's
+  int runs = 0;
   std::uint64_t seed = 1;
   bool seed_given = false;
+  int jobs = 1;
+  bool resume = false;
+  std::string shard;  // "I/N"
+  // merge
+  std::vector<std::string> merge_dirs;
+  // bench-run
+  std::size_t index = 0;
+  std::string result;
+  std::string fingerprint;  // the parent's: a bench file edited mid-sweep fails the run
 };
 
-struct BenchSpec {
-  std::string name;
-  std::string planners_file;
-  std::vector<std::string> planners;
-  std::string reference;
-  std::vector<std::string> problem_files;
-  int runs = 10;
-  double time_limit_s = 1.0;
-  std::uint64_t seed = 1;
-};
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": file not found");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
-struct RunRow {
-  std::string problem, planner;
-  int run = 0;
-  PlanResult result;
-};
-
-std::atomic<bool> interrupted{false};
-extern "C" void onInterrupt(int) { interrupted = true; }
-
-// Problems: file paths or simple globs ("worlds/table1_boxes_*.yaml"), relative to the file.
-std::vector<std::string> expandProblems(const ConfigNode& list) {
-  std::vector<std::string> out;
-  for (const ConfigNode& item : list.elements()) {
-    const std::string path = item.resolvePath(item.asString());
-    const fs::path p(path);
-    const std::string name = p.filename().string();
-    const auto star = name.find('*');
-    if (star == std::string::npos) {
-      out.push_back(path);
-      continue;
-    }
-    std::vector<std::string> matches;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(p.parent_path(), ec)) {
-      const std::string f = e.path().filename().string();
-      if (f.size() >= name.size() - 1 && f.compare(0, star, name, 0, star) == 0 &&
-          f.compare(f.size() - (name.size() - star - 1), std::string::npos, name, star + 1) == 0)
-        matches.push_back(e.path().string());
-    }
-    if (matches.empty()) item.fail("no file matches '" + path + "'");
-    std::sort(matches.begin(), matches.end());
-    out.insert(out.end(), matches.begin(), matches.end());
+void parseShard(const std::string& text, int& index, int& count) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t a = 0, b = 0;
+    index = std::stoi(text.substr(0, slash), &a);
+    count = std::stoi(text.substr(slash + 1), &b);
+    if (a != slash || b != text.size() - slash - 1) throw std::invalid_argument("trailing text");
+  } catch (const std::exception&) {
+    throw ConfigError("--shard '" + text + "': expected I/N, e.g. 1/4");
   }
-  return out;
+  if (count < 1 || index < 1 || index > count) throw ConfigError("--shard '" + text + "': need 1 <= I <= N");
 }
 
-BenchSpec loadSpec(const std::string& path) {
-  const ConfigNode root = ConfigNode::loadFile(path);
-  root.allowOnly(
-      {"name", "kind", "planners_file", "planners", "reference", "problems", "runs", "time_limit_s", "seed"});
-  BenchSpec spec;
-  spec.name = root.getString("name", fs::path(path).stem().string());
-  if (auto kind = root.optional("kind")) kind->asChoice({"planning"});
-  spec.planners_file = root.has("planners_file") ? root.resolvePath(root.required("planners_file").asString())
-                                                 : PlannerRegistry::defaultFile();
-  for (const auto& p : root.required("planners").elements()) spec.planners.push_back(p.asString());
-  if (spec.planners.empty()) root.required("planners").fail("list at least one planner id");
-  spec.reference = root.getString("reference", spec.planners.front());
-  if (std::find(spec.planners.begin(), spec.planners.end(), spec.reference) == spec.planners.end())
-    root.required("reference").fail("reference '" + spec.reference + "' is not one of the planners");
-  spec.problem_files = expandProblems(root.required("problems"));
-  spec.runs = static_cast<int>(root.getInt("runs", 10, 1, 1000000));
-  spec.time_limit_s = root.getDouble("time_limit_s", 1.0, 1e-3, 3600.0);
-  spec.seed = static_cast<std::uint64_t>(root.getInt("seed", 1, 0, ConfigNode::kIntMax));
-  return spec;
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
-
-std::string csvEscape(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-void writeCsv(const std::string& path, const std::vector<RunRow>& rows) {
-  std::ofstream out(path);
-  out << "problem,planner,type,run,solved,status,time_s,length_m,smoothed_length_m,smoothing,path_cost,"
-         "min_clearance_m,mean_deviation_m,max_deviation_m,waypoints,sampler,sampler_samples\n";
-  out << std::setprecision(9);
-  for (const auto& r : rows) {
-    const PlanResult& p = r.result;
-    out << csvEscape(r.problem) << "," << r.planner << "," << p.planner_type << "," << r.run << ","
-        << p.solved << "," << csvEscape(p.status) << "," << p.time_s << "," << p.length_m << ","
-        << p.metrics.smoothed_length_m << "," << p.metrics.smoothing << "," << p.metrics.path_cost << ","
-        << p.metrics.min_clearance_m << "," << p.metrics.mean_deviation_m << "," << p.metrics.max_deviation_m
-        << "," << p.waypoints.size() << "," << p.sampler_id << "," << p.sampler_samples << "\n";
+// Other kinds: the engineers owning them provide these entry points (see the top comment).
+int runOtherKind(const std::string& kind, const BenchOptions& o, const std::string& command) {
+#ifdef MAVPLAN_HAVE_MAPPING_BENCH
+  if (kind == "mapping") {
+    const std::string out = o.out.empty() ? "runs/" + fs::path(o.file).stem().string() : o.out;
+    if (o.jobs != 1 || !o.shard.empty() || o.resume || o.runs > 0 || o.seed_given)
+      throw ConfigError("kind: mapping takes only --out (runs and seeds are in " + o.file + ")");
+    std::cout << command << "\n";
+    return ::mavplan::bench::runMappingBench(o.file, out, std::cout);
   }
-}
-
-std::string fmt(double v, int precision = 3) {
-  if (std::isnan(v)) return "–";
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(precision) << v;
-  return out.str();
-}
-
-void writeSummary(const std::string& path, const BenchSpec& spec, const std::vector<RunRow>& rows,
-                  const std::string& command, double wall_s, bool complete) {
-  // Reference smoothed length per problem: the reference planner's median over its solved runs.
-  std::map<std::string, std::vector<double>> ref_lengths;
-  for (const auto& r : rows)
-    if (r.planner == spec.reference && r.result.solved)
-      ref_lengths[r.problem].push_back(r.result.metrics.smoothed_length_m);
-  std::map<std::string, double> ref_median;
-  for (auto& [problem, v] : ref_lengths) ref_median[problem] = quantile(v, 0.5);
-
-  std::ofstream out(path);
-  out << "# " << spec.name << "\n\n";
-  out << "Command: `" << command << "`  \n";
-  out << "Runs: " << rows.size() << (complete ? "" : " (interrupted: partial results)") << " in "
-      << fmt(wall_s, 1) << " s; " << spec.problem_files.size() << " problems x " << spec.planners.size()
-      << " planners x " << spec.runs << " runs; time limit " << spec.time_limit_s << " s; seed " << spec.seed
-      << ".  \n";
-  out << "Time: wall time inside `Planner::solve` to the first exact solution (or to the limit), over solved "
-         "runs. "
-         "Length ratio: smoothed length / the reference planner's (`"
-      << spec.reference << "`) median smoothed length on the same problem. Medians over all solved runs.\n\n";
-  out << "| planner | success | median time (ms) | p90 time (ms) | median time / " << spec.reference
-      << " | smoothed length / " << spec.reference << " | path_cost | min clearance (m) |\n";
-  out << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  std::map<std::string, double> median_time;
-  for (const auto& planner : spec.planners) {
-    std::vector<double> t;
-    for (const auto& r : rows)
-      if (r.planner == planner && r.result.solved) t.push_back(r.result.time_s * 1e3);
-    median_time[planner] = quantile(t, 0.5);
+#endif
+#ifdef MAVPLAN_HAVE_MISSION_BENCH
+  if (kind == "mission") {
+    if (o.resume || o.runs > 0 || o.seed_given)
+      throw ConfigError("kind: mission takes --out, --jobs and --shard (seeds are in " + o.file + ")");
+    MissionBenchOptions mo;
+    mo.jobs = o.jobs;
+    mo.shard = o.shard;
+    return runMissionBench(o.file, o.out, command, mo);
   }
-  for (const auto& planner : spec.planners) {
-    std::vector<double> t, ratio, cost, clearance;
-    int total = 0, solved = 0;
-    for (const auto& r : rows) {
-      if (r.planner != planner) continue;
-      ++total;
-      if (!r.result.solved) continue;
-      ++solved;
-      t.push_back(r.result.time_s * 1e3);
-      cost.push_back(r.result.metrics.path_cost);
-      clearance.push_back(r.result.metrics.min_clearance_m);
-      if (auto it = ref_median.find(r.problem); it != ref_median.end() && it->second > 0)
-        ratio.push_back(r.result.metrics.smoothed_length_m / it->second);
-    }
-    out << "| " << planner << " | " << fmt(total ? 100.0 * solved / total : std::nan(""), 1) << " % ("
-        << solved << "/" << total << ") | " << fmt(quantile(t, 0.5)) << " | " << fmt(quantile(t, 0.9))
-        << " | " << fmt(quantile(t, 0.5) / median_time[spec.reference], 2) << " | "
-        << fmt(quantile(ratio, 0.5)) << " | " << fmt(quantile(cost, 0.5)) << " | "
-        << fmt(quantile(clearance, 0.5)) << " |\n";
-  }
-  // Per problem, as in the paper's Table 1: median time to first solution (ms).
-  out << "\n## Median time to first solution per problem (ms)\n\n| problem |";
-  for (const auto& p : spec.planners) out << " " << p << " |";
-  out << "\n| --- |";
-  for (std::size_t i = 0; i < spec.planners.size(); ++i) out << " --- |";
-  out << "\n";
-  for (const auto& problem : spec.problem_files) {
-    out << "| " << fs::path(problem).stem().string() << " |";
-    for (const auto& planner : spec.planners) {
-      std::vector<double> t;
-      int total = 0, solved = 0;
-      for (const auto& r : rows)
-        if (r.planner == planner && r.problem == problem) {
-          ++total;
-          if (r.result.solved) ++solved, t.push_back(r.result.time_s * 1e3);
-        }
-      out << " " << fmt(quantile(t, 0.5))
-          << (solved < total ? " (" + std::to_string(total - solved) + " failed)" : "") << " |";
-    }
-    out << "\n";
-  }
+#endif
+  (void)o;
+  (void)command;
+  throw ConfigError(o.file + ": kind '" + kind + "' is not available in this build (only kind: planning is)");
 }
 
-std::string hostDescription() {
-  std::ifstream cpu("/proc/cpuinfo");
-  std::string line, model = "unknown CPU";
-  while (std::getline(cpu, line))
-    if (line.rfind("model name", 0) == 0) {
-      model = line.substr(line.find(':') + 2);
-      break;
-    }
-  return model + ", " + std::to_string(sysconf(_SC_NPROCESSORS_ONLN)) + " cores";
+std::size_t spec_index(const Manifest& m, const std::string& experiment) {
+  for (std::size_t i = 0; i < m.experiments.size(); ++i)
+    if (m.experiments[i].name == experiment) return i;
+  throw Error("run record of unknown experiment '" + experiment + "'");
 }
 
-int run(const BenchOptions& o, const std::string& command) {
-  BenchSpec spec = loadSpec(o.file);  // creates no OMPL random generator, so seeding still works
-  if (o.runs > 0) spec.runs = o.runs;
-  if (o.seed_given) spec.seed = o.seed;
-  seedRandom(spec.seed);
+int runPlanning(const BenchOptions& o, const std::string& command) {
+  Overrides ov;
+  ov.runs = o.runs;
+  if (o.seed_given) ov.seed = o.seed;
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  const PlannerRegistry registry = PlannerRegistry::fromFile(spec.planners_file);
-  for (const auto& id : spec.planners) registry.planner(id);  // unknown ids fail before any run
-  std::vector<std::pair<std::string, PlanningProblem>> problems;
-  for (const auto& f : spec.problem_files) {
-    problems.emplace_back(f, loadProblem(f));
-    validateQuery(problems.back().second);
+  const BenchSpec spec = loadBenchSpec(o.file, ov);  // every planner, world and query checked here
+  int shard_index = 1, shard_count = 1;
+  if (!o.shard.empty()) parseShard(o.shard, shard_index, shard_count);
+  const std::vector<RunSpec> all = makeRunList(spec);
+  std::vector<RunSpec> runs = shardOf(all, shard_index, shard_count);
+
+  const std::string out = o.out.empty() ? "runs/" + spec.name : o.out;
+  fs::create_directories(out);
+  std::vector<RunRecord> kept;  // --resume: finished runs of the same sweep in `out`
+  if (o.resume && fs::exists(out + "/manifest.json")) {
+    const Manifest old = manifestFromJson(readText(out + "/manifest.json"), out + "/manifest.json");
+    if (old.fingerprint != spec.fingerprint || old.shard_index != shard_index ||
+        old.shard_count != shard_count)
+      throw ConfigError(
+          "--resume: " + out +
+          " holds a different sweep (bench file, --runs, --seed or --shard changed); use another --out");
+    std::map<std::size_t, bool> wanted;
+    for (const auto& r : runs) wanted[r.index] = true;
+    for (RunRecord& r : readRecords(out))
+      if (wanted.count(r.index) && r.failure.empty()) kept.push_back(std::move(r));  // failed runs: again
+    std::map<std::size_t, bool> have;
+    for (const auto& r : kept) have[r.index] = true;
+    runs.erase(
+        std::remove_if(runs.begin(), runs.end(), [&](const RunSpec& r) { return have.count(r.index) > 0; }),
+        runs.end());
+    std::cerr << "mavplan bench: resuming: " << kept.size() << " finished runs kept\n";
+  } else {
+    fs::remove_all(out + "/runs");  // records of an earlier sweep must not mix with these
+    fs::remove(out + "/runs.jsonl");
   }
+  Manifest manifest = makeManifest(spec);
+  manifest.command = command;
+  manifest.shard_index = shard_index;
+  manifest.shard_count = shard_count;
+  std::ofstream(out + "/manifest.json") << manifestToJson(manifest) << "\n";
 
-  const std::string out_dir = o.out.empty() ? "runs/" + spec.name : o.out;
-  fs::create_directories(out_dir);
-  std::signal(SIGINT, onInterrupt);
-
-  std::vector<RunRow> rows;
-  const std::size_t total = problems.size() * spec.planners.size() * spec.runs;
+  std::cerr << "mavplan bench: " << runs.size() << " runs"
+            << (shard_count > 1 ? " (shard " + o.shard + " of " + std::to_string(all.size()) + ")" : "")
+            << ", " << o.jobs << " job" << (o.jobs > 1 ? "s" : "") << " -> " << out << "\n";
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  if (o.jobs > cores)
+    std::cerr << "mavplan bench: warning: --jobs " << o.jobs << " > " << cores
+              << " cores: runs compete for cores, so times are inflated (use --jobs <= cores for timing)\n";
+  PoolOptions pool;
+  pool.jobs = o.jobs;
+  pool.out_dir = out;
+  pool.bench_file = spec.file;
+  pool.overrides = ov;
+  bool interrupted = false;
   const auto t0 = std::chrono::steady_clock::now();
-  const bool tty = isatty(STDERR_FILENO);
-  for (int run = 0; run < spec.runs && !interrupted; ++run) {
-    for (const auto& [file, problem] : problems) {
-      for (const auto& planner : spec.planners) {
-        if (interrupted) break;
-        PlanRequest request;
-        request.planner_id = planner;
-        request.time_limit_s = spec.time_limit_s;
-        rows.push_back({file, planner, run, plan(registry, problem, request)});
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double eta = elapsed / rows.size() * (total - rows.size());
-        std::cerr << (tty ? "\r" : "") << "[" << rows.size() << "/" << total << "] " << fmt(elapsed, 0)
-                  << " s elapsed, ~" << fmt(eta, 0) << " s left" << (tty ? "   " : "\n") << std::flush;
-      }
+  std::vector<RunRecord> records = runPool(spec, runs, pool, interrupted);
+  for (auto& r : records)  // a process that died before loading the registry could not say
+    if (r.planner_type.empty()) {
+      const ExperimentInfo& e = manifest.experiments[spec_index(manifest, r.experiment)];
+      const auto it = std::find(e.planners.begin(), e.planners.end(), r.planner);
+      if (it != e.planners.end()) r.planner_type = e.planner_types[it - e.planners.begin()];
+    }
+  manifest.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!kept.empty()) {
+    records.insert(records.end(), kept.begin(), kept.end());
+    std::sort(records.begin(), records.end(),
+              [](const RunRecord& a, const RunRecord& b) { return a.index < b.index; });
+  }
+  writeRecords(out, records);
+  fs::remove_all(out + "/runs");  // gathered into runs.jsonl (with the children's logs: reasons are in it)
+  writeOutputs(out, manifest, records, records.size() == manifest.total_runs);
+  std::size_t failed = 0;
+  for (const auto& r : records) failed += !r.failure.empty();
+  std::cout << "wrote " << out << "/{summary.md,results.csv,ompl/,plots/} (" << records.size() << " runs"
+            << (failed ? ", " + std::to_string(failed) + " failed" : "")
+            << (interrupted ? ", interrupted" : "") << ")\n";
+  return interrupted ? 130 : 0;
+}
+
+// Combines shard directories: records are unioned by run index (the same index must be the
+// same run: seed, planner and problem are checked), manifests must agree on the fingerprint.
+int runMerge(const BenchOptions& o, const std::string& command) {
+  if (o.merge_dirs.empty()) throw ConfigError("bench merge: give the shard directories");
+  if (o.out.empty()) throw ConfigError("bench merge: --out DIR is required");
+  std::optional<Manifest> merged;
+  std::map<std::size_t, RunRecord> records;
+  double wall = 0;
+  for (const std::string& dir : o.merge_dirs) {
+    const std::string mpath = dir + "/manifest.json";
+    const Manifest m = manifestFromJson(readText(mpath), mpath);
+    if (!merged) {
+      merged = m;
+    } else if (m.fingerprint != merged->fingerprint || m.seed != merged->seed) {
+      throw ConfigError(mpath + ": not a shard of the same sweep (bench file, --runs or --seed differ from " +
+                        o.merge_dirs.front() + ")");
+    }
+    merged->started_at = std::min(merged->started_at, m.started_at);
+    wall += m.wall_s;
+    for (RunRecord& r : readRecords(dir)) {
+      auto [it, inserted] = records.emplace(r.index, r);
+      if (!inserted &&
+          (it->second.seed != r.seed || it->second.planner != r.planner || it->second.problem != r.problem))
+        throw ConfigError(dir + ": run " + std::to_string(r.index) +
+                          " differs from the same run in another shard");
     }
   }
-  if (tty) std::cerr << "\n";
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  writeCsv(out_dir + "/results.csv", rows);
-  writeSummary(out_dir + "/summary.md", spec, rows, command + "  (" + hostDescription() + ")", wall,
-               !interrupted);
-  std::cout << "wrote " << out_dir << "/results.csv and " << out_dir << "/summary.md (" << rows.size()
-            << " runs" << (interrupted ? ", interrupted" : "") << ")\n";
-  return interrupted ? 130 : 0;
+  merged->shard_index = merged->shard_count = 1;
+  merged->wall_s = wall;
+  merged->command = command;
+  std::vector<RunRecord> list;
+  for (auto& [i, r] : records) list.push_back(r);
+  fs::create_directories(o.out);
+  writeRecords(o.out, list);
+  const bool complete = list.size() == merged->total_runs;
+  writeOutputs(o.out, *merged, list, complete);
+  std::cout << "merged " << list.size() << " of " << merged->total_runs << " runs from "
+            << o.merge_dirs.size() << " directories into " << o.out << (complete ? "" : " (incomplete)")
+            << "\n";
+  return complete ? 0 : 1;
+}
+
+// The hidden child: one run, its record written atomically. Exit 0 done, 3 failed (record says why).
+int runOne(const BenchOptions& o) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  Overrides ov;
+  ov.runs = o.runs;
+  if (o.seed_given) ov.seed = o.seed;
+  const BenchSpec spec = loadBenchSpec(o.file, ov, /*validate_worlds=*/false);
+  const std::vector<RunSpec> runs = makeRunList(spec);
+  if (o.index >= runs.size())
+    throw ConfigError("bench-run: index " + std::to_string(o.index) + " out of range");
+  if (!o.fingerprint.empty() && o.fingerprint != spec.fingerprint)
+    throw ConfigError(o.file +
+                      " or its planners file changed since the sweep started (this run would not match "
+                      "the others)");
+  const RunSpec& run = runs[o.index];
+  RunRecord rec;
+  int status = 0;
+  try {
+    rec = executeRun(spec, run);
+  } catch (const std::bad_alloc&) {
+    rec = RunRecord{};
+    rec.failure =
+        "out of memory (memory cap " + fmt(spec.experiments[run.experiment].memory_limit_mb, 0) + " MB)";
+    status = 3;
+  } catch (const std::exception& e) {
+    rec = RunRecord{};
+    rec.failure = std::string("error: ") + e.what();
+    status = 3;
+  }
+  if (status != 0) {
+    const Experiment& e = spec.experiments[run.experiment];
+    rec.index = run.index;
+    rec.experiment = e.name;
+    rec.problem = e.problems[run.problem].name;
+    rec.world = e.problems[run.problem].world;
+    rec.planner = e.planners[run.planner];
+    rec.run = run.run;
+    rec.seed = run.seed;
+    rec.status = "Crash";
+    rec.length_m = rec.smoothed_length_m = rec.path_cost = rec.best_cost = std::nan("");
+    rec.min_clearance_m = rec.mean_deviation_m = rec.max_deviation_m = rec.memory_mb = std::nan("");
+  }
+  const std::string tmp = o.result + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << recordToJson(rec);
+    if (!out) throw Error("cannot write " + tmp);
+  }
+  fs::rename(tmp, o.result);
+  return status;
 }
 
 }  // namespace
 
 void addBenchCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<BenchOptions>();
-  CLI::App* cmd = app.add_subcommand("bench", "Run a comparative planning benchmark from a bench YAML");
-  cmd->add_option("bench", o->file, "Bench YAML (planners, problems, runs, time_limit_s, reference)")
-      ->required();
+  CLI::App* cmd = app.add_subcommand(
+      "bench",
+      "Comparative runs from a bench YAML (kind: planning | mapping | mission); see docs/bench/README.md");
+  cmd->add_option("bench", o->file, "Bench YAML");
   cmd->add_option("--out", o->out, "Output directory (default runs/<name>)");
-  cmd->add_option("--runs", o->runs, "Override the runs per planner and problem")->check(CLI::PositiveNumber);
-  auto* seed = cmd->add_option("--seed", o->seed, "OMPL random seed (default: the file's)");
-  cmd->callback([o, seed, &action] {
+  cmd->add_option("--runs", o->runs, "Override every experiment's runs")->check(CLI::PositiveNumber);
+  auto* seed =
+      cmd->add_option("--seed", o->seed, "Bench seed (default: the file's); run seeds derive from it");
+  cmd->add_option("--jobs", o->jobs, "Runs in parallel processes (timing: at most one per core)")
+      ->check(CLI::Range(1, 256));
+  cmd->add_option("--shard", o->shard, "Run only slice I of N of the run list (I/N, 1-based)");
+  cmd->add_flag(
+      "--resume", o->resume,
+      "Keep the finished runs already in --out (same bench file, seed, runs, shard) and run the rest");
+  CLI::App* merge = cmd->add_subcommand("merge", "Combine shard output directories into one");
+  merge->add_option("dirs", o->merge_dirs, "Shard output directories")->required();
+  merge->add_option("--out", o->out, "Output directory")->required();
+  cmd->callback([o, seed, merge, &action] {
     o->seed_given = seed->count() > 0;
+    if (merge->parsed()) {
+      std::string command = "mavplan bench merge";
+      for (const auto& d : o->merge_dirs) command += " " + d;
+      command += " --out " + o->out;
+      action = [o, command] { return runMerge(*o, command); };
+      return;
+    }
+    if (o->file.empty()) throw CLI::RequiredError("bench: the bench YAML");
     std::string command = "mavplan bench " + o->file;
     if (!o->out.empty()) command += " --out " + o->out;
     if (o->runs > 0) command += " --runs " + std::to_string(o->runs);
     if (o->seed_given) command += " --seed " + std::to_string(o->seed);
-    action = [o, command] { return run(*o, command); };
+    if (o->jobs != 1) command += " --jobs " + std::to_string(o->jobs);
+    if (!o->shard.empty()) command += " --shard " + o->shard;
+    if (o->resume) command += " --resume";
+    action = [o, command] {
+      const std::string kind = benchKind(o->file);
+      return kind == "planning" ? runPlanning(*o, command) : runOtherKind(kind, *o, command);
+    };
+  });
+
+  CLI::App* one = app.add_subcommand("bench-run", "");  // internal: one run of a sweep
+  one->group("");                                       // hidden from --help
+  one->add_option("bench", o->file)->required();
+  one->add_option("--index", o->index)->required();
+  one->add_option("--result", o->result)->required();
+  one->add_option("--runs", o->runs);
+  one->add_option("--fingerprint", o->fingerprint);
+  auto* one_seed = one->add_option("--seed", o->seed);
+  one->callback([o, one_seed, &action] {
+    o->seed_given = one_seed->count() > 0;
+    action = [o] { return runOne(*o); };
   });
 }
 

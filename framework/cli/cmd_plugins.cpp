@@ -6,8 +6,10 @@
 
 #include <ompl/util/Console.h>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 
 namespace mavplan::cli {
 
@@ -31,6 +33,34 @@ void printHuman(const std::vector<PluginDescription>& plugins) {
       std::cout << "\n";
     }
   }
+}
+
+// Each directory of the search path with where it came from, whether it exists and how many
+// libraries were loaded from it: the first thing to look at when a plugin is not found.
+void printSearchPath(const PluginCatalog& catalog, std::size_t from_option) {
+  namespace fs = std::filesystem;
+  const auto& dirs = catalog.searchedDirectories();
+  const std::string fallback = PluginCatalog::defaultPluginDir();
+  std::cout << "search path (in order; the first directory holding a file name wins):\n";
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    const std::string origin = i < from_option ? "--plugin-path"
+                               : (i + 1 == dirs.size() && dirs[i] == fallback)
+                                   ? "default, next to libmavplan_framework"
+                                   : "$MAVPLAN_PLUGIN_PATH";
+    std::error_code ec;
+    fs::path dir = fs::absolute(dirs[i], ec).lexically_normal();
+    if (!dir.has_filename()) dir = dir.parent_path();  // "plugins/" -> "plugins"
+    std::set<std::string> libraries;
+    for (const auto& entry : catalog.entries())
+      if (fs::path(entry.library->path()).parent_path() == dir) libraries.insert(entry.library->path());
+    std::cout << "  " << dirs[i] << "  [" << origin << "]";
+    if (!fs::is_directory(dirs[i], ec))
+      std::cout << "  (missing)";
+    else
+      std::cout << "  " << libraries.size() << (libraries.size() == 1 ? " library" : " libraries");
+    std::cout << "\n";
+  }
+  std::cout << "\n";
 }
 
 int check(const std::string& path) {
@@ -61,9 +91,7 @@ int run(const PluginsOptions& options) {
   if (options.json) {
     std::cout << pluginsJson(plugins) << "\n";
   } else {
-    std::cout << "search path:";
-    for (const auto& dir : catalog.searchedDirectories()) std::cout << " " << dir;
-    std::cout << "\n\n";
+    printSearchPath(catalog, options.dirs.size());
     printHuman(plugins);
     if (plugins.empty()) std::cout << "no plugins found\n";
   }

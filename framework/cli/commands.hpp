@@ -14,5 +14,6 @@ void addPlannersCommand(CLI::App& app, Action& run);
 void addPlanCommand(CLI::App& app, Action& run);
 void addGenerateCommand(CLI::App& app, Action& run);
 void addBenchCommand(CLI::App& app, Action& run);
+void addFlyCommand(CLI::App& app, Action& run);
 
 }  // namespace mavplan::cli

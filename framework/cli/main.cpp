@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   mavplan::cli::addPlanCommand(app, run);
   mavplan::cli::addGenerateCommand(app, run);
   mavplan::cli::addBenchCommand(app, run);
+  mavplan::cli::addFlyCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -55,6 +55,18 @@ void validateQuery(const PlanningProblem& problem) {
                 PlanningQueryError::Code::GoalOccupied);
 }
 
+PlanningContext makePlanningContext(const PlanningProblem& problem) {
+  PlanningContext context;
+  context.obstacles = problem.world.obstacles;
+  context.robot = problem.robot;
+  context.bounds = problem.world.bounds;
+  context.start = problem.start;
+  context.goal = problem.goal;
+  context.target_trajectory =
+      problem.target_trajectory.empty() ? Path3{problem.start, problem.goal} : problem.target_trajectory;
+  return context;
+}
+
 PlanResult plan(const PlannerRegistry& registry, const PlanningProblem& problem, const PlanRequest& request) {
   PlanResult result;
   result.planner_id = !request.planner_id.empty() ? request.planner_id
@@ -69,14 +81,7 @@ PlanResult plan(const PlannerRegistry& registry, const PlanningProblem& problem,
   result.seed = ompl::RNG::getSeed();
 
   auto si = makeSpaceInformation(problem.world.bounds, problem.world.obstacles, problem.robot);
-  PlanningContext context;
-  context.obstacles = problem.world.obstacles;
-  context.robot = problem.robot;
-  context.bounds = problem.world.bounds;
-  context.start = problem.start;
-  context.goal = problem.goal;
-  context.target_trajectory =
-      problem.target_trajectory.empty() ? Path3{problem.start, problem.goal} : problem.target_trajectory;
+  const PlanningContext context = makePlanningContext(problem);
 
   ConfiguredPlanner configured = registry.makePlanner(result.planner_id, si, context);
   result.sampler_id = configured.sampler_usage.sampler_id;

@@ -243,9 +243,33 @@ StateSamplerAllocatorFn makeSamplerAllocator(const PluginEntry& entry, const Par
   return LibraryBoundAllocator{entry.library, std::move(inner)};
 }
 
+namespace {
+
+// Snapshots run code of the map's library (their virtual methods and destructor), and a
+// planner may hold one after the map is gone. Binding every snapshot to the library, like the
+// map itself, keeps the library loaded until the last snapshot is released.
+class LibraryBoundMap final : public ObstacleMap {
+ public:
+  LibraryBoundMap(std::unique_ptr<ObstacleMap> map, PluginLibraryPtr library)
+      : map_(std::move(map)), library_(std::move(library)) {}
+  ~LibraryBoundMap() override { map_.reset(); }  // before library_ may be released
+  void insert(const PointCloud& cloud_world, const Pose& sensor_pose) override {
+    map_->insert(cloud_world, sensor_pose);
+  }
+  ObstacleQueryPtr snapshot() const override { return bindToLibrary(map_->snapshot(), library_); }
+
+ private:
+  std::unique_ptr<ObstacleMap> map_;
+  PluginLibraryPtr library_;
+};
+
+}  // namespace
+
 std::shared_ptr<ObstacleMap> makeMap(const PluginEntry& entry, const ParamValues& params) {
   requireKind(entry, PluginKind::Map);
-  return bindToLibrary(std::shared_ptr<ObstacleMap>(entry.cls->make_map(params)), entry.library);
+  std::unique_ptr<ObstacleMap> map = entry.cls->make_map(params);
+  if (!map) throw PluginError("plugin type '" + entry.cls->type + "' returned no map");
+  return std::make_shared<LibraryBoundMap>(std::move(map), entry.library);
 }
 
 std::shared_ptr<DroneInterface> makeDrone(const PluginEntry& entry, const ParamValues& params) {

@@ -76,9 +76,13 @@ std::string samplerBypassed(const PlannerInstance& planner, const SamplerInstanc
   objective->setCostThreshold(objective->infiniteCost());
   pdef->setOptimizationObjective(objective);
   probe->setProblemDefinition(pdef);
-  probe->solve(
-      ompl::base::plannerOrTerminationCondition(ompl::base::timedPlannerTerminationCondition(0.05),
-                                                ompl::base::exactSolnPlannerTerminationCondition(pdef)));
+  // Stops at the first sample drawn, an exact solution (an informed planner solves the empty
+  // cube at once without our sampler) or 2 s. Not a short time limit: on a loaded machine a
+  // 50 ms probe was sometimes preempted before its first iteration and refused a valid pairing.
+  const ompl::base::PlannerTerminationCondition sampled([samples] { return *samples > 0; });
+  probe->solve(ompl::base::plannerOrTerminationCondition(
+      ompl::base::plannerOrTerminationCondition(ompl::base::timedPlannerTerminationCondition(2.0), sampled),
+      ompl::base::exactSolnPlannerTerminationCondition(pdef)));
   if (*samples > 0) return "";
   return "planner type '" + planner.type + "' never draws from sampler '" + sampler.id +
          "' (OMPL's informed planners use their own informed sampler); pair the sampler with a planner that "

@@ -11,11 +11,15 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <memory>
+#include <new>
 #include <optional>
 #include <queue>
 #include <sstream>
 #include <tuple>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -121,6 +125,7 @@ struct Node {
   std::int8_t parent = -1;  // the move from the parent to this node
   std::uint8_t flags = 0;   // freeness cache (kKnown, kFree) and search state
 };
+static_assert(std::is_trivially_destructible_v<Node>, "dense nodes are released with free()");
 
 struct Entry {
   double f, g;
@@ -144,7 +149,12 @@ class LatticeSearch {
         body_(body),
         expansions_(expansions),
         edge_checks_(edge_checks) {
-    if (lattice.nodes() <= kDenseNodeLimit) dense_.resize(static_cast<std::size_t>(lattice.nodes()));
+    if (lattice.nodes() <= kDenseNodeLimit) {
+      const auto count = static_cast<std::size_t>(lattice.nodes());
+      dense_.reset(static_cast<Node*>(std::calloc(count, sizeof(Node))));
+      if (!dense_) throw std::bad_alloc();
+      dense_initialised_.assign((count + 63) / 64, 0);
+    }
   }
 
   // The voxel for an exact endpoint: its own voxel, else the nearest of its 26 neighbours,
@@ -251,7 +261,20 @@ class LatticeSearch {
   }
 
  private:
-  Node& node(std::uint64_t i) { return dense_.empty() ? sparse_[i] : dense_[i]; }
+  // Dense storage comes from calloc and each node is initialised on first use, so a search
+  // touches only the memory pages of the nodes it reaches: value-initialising the whole
+  // lattice (16 MB at 100^3) page-faulted every page on every solve, which cost 20x the
+  // search itself in a fresh process (each benchmark run is one).
+  Node& node(std::uint64_t i) {
+    if (!dense_) return sparse_[i];
+    std::uint64_t& word = dense_initialised_[i >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+    if (!(word & bit)) {
+      word |= bit;
+      new (&dense_[i]) Node{};
+    }
+    return dense_[i];
+  }
 
   bool nodeFree(const Cell& c) {
     Node& n = node(lattice_.index(c));
@@ -314,7 +337,11 @@ class LatticeSearch {
   const RobotBody& body_;
   std::atomic<std::uint64_t>& expansions_;
   std::atomic<std::uint64_t>& edge_checks_;
-  std::vector<Node> dense_;
+  struct FreeDeleter {
+    void operator()(Node* p) const { std::free(p); }
+  };
+  std::unique_ptr<Node[], FreeDeleter> dense_;
+  std::vector<std::uint64_t> dense_initialised_;    // one bit per dense node
   std::unordered_map<std::uint64_t, Node> sparse_;  // references stay valid across inserts
   std::vector<Cell> path_;
 };

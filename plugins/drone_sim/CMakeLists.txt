@@ -19,6 +19,10 @@ set_target_properties(mavplan_sim PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 
 mavplan_add_plugin(mavplan_drone_sim SOURCES src/plugin.cpp LIBRARIES mavplan_sim)
+# Never unloaded: Embree starts TBB worker threads that outlive every Embree device, and
+# dlclose of the plugin would unmap libembree/libtbb under them (a crash seen at process exit
+# after a mission). Keeping this one library resident is the standard cure.
+target_link_options(mavplan_drone_sim PRIVATE -Wl,-z,nodelete)
 
 add_executable(mavplan_sim_bench bench/sim_bench.cpp)
 target_link_libraries(mavplan_sim_bench PRIVATE mavplan_sim)

@@ -11,6 +11,7 @@
 #   test_plugins/dup_inside/libtest_duplicate_inside.so  offers test::DupInside twice
 #   test_plugins/dup1/libtest_duplicate_a.so test::DupSampler
 #   test_plugins/dup2/libtest_duplicate_b.so test::DupSampler again
+#   test_plugins/abort/libtest_abort_planner.so test::AbortPlanner (solve() aborts), test::MemoryHogPlanner
 set(MAVPLAN_TEST_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/test_plugins)
 
 # GCC gives some template statics of libstdc++ (e.g. the tag of std::make_shared) the binding
@@ -45,6 +46,8 @@ mavplan_add_test_plugin(test_wrong_cxx11_abi wrong_cxx11_abi.cpp ${MAVPLAN_TEST_
 mavplan_add_test_plugin(test_duplicate_inside duplicate_inside.cpp ${MAVPLAN_TEST_PLUGIN_OUTPUT_DIR}/dup_inside)
 mavplan_add_test_plugin(test_duplicate_a duplicate_a.cpp ${MAVPLAN_TEST_PLUGIN_OUTPUT_DIR}/dup1)
 mavplan_add_test_plugin(test_duplicate_b duplicate_b.cpp ${MAVPLAN_TEST_PLUGIN_OUTPUT_DIR}/dup2)
+# Misbehaving planners for the bench's failure handling (crash, memory cap).
+mavplan_add_test_plugin(test_abort_planner abort_planner.cpp ${MAVPLAN_TEST_PLUGIN_OUTPUT_DIR}/abort)
 
 # Links although a symbol stays undefined (so no --no-undefined); dlopen(RTLD_NOW) then fails.
 add_library(test_undefined_symbol MODULE undefined_symbol.cpp)

@@ -46,4 +46,7 @@ void seedRandom(std::uint64_t seed);
 // Checks start and goal without planning (same errors as plan()).
 void validateQuery(const PlanningProblem& problem);
 
+// What a planner plugin sees of `problem`; the target trajectory defaults to the straight line.
+PlanningContext makePlanningContext(const PlanningProblem& problem);
+
 }  // namespace mavplan

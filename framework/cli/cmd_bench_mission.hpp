@@ -1,0 +1,20 @@
+#pragma once
+// `mavplan bench` kind: mission — missions x seeds x planners x maps, each flight a child
+// `mavplan fly` process; results.csv, summary.md and plots/ from the flights' summary.json.
+// See docs/bench/bench-tool.md ("kind: mission").
+#include <string>
+
+namespace mavplan::cli {
+
+struct MissionBenchOptions {
+  int jobs = 1;       // flights in parallel (timing-sensitive: at most the number of cores)
+  std::string shard;  // "I/N": only the flights with index % N == I - 1
+};
+
+// Validates the bench file (every mission, planner id and map type) before any flight starts
+// (ConfigError listing the valid names), then flies. `out_dir` empty: runs/<name>. Returns 0,
+// or 130 when interrupted (SIGINT/SIGTERM; finished flights are kept in the outputs).
+int runMissionBench(const std::string& bench_file, const std::string& out_dir, const std::string& command,
+                    const MissionBenchOptions& options = {});
+
+}  // namespace mavplan::cli

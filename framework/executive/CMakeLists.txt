@@ -1,0 +1,15 @@
+# The replanning executive: trajectory estimator, command generation, the five threads, and
+# missions (YAML -> drone + map + perception + planner -> run -> results).
+find_package(Threads REQUIRED)
+add_library(mavplan_executive SHARED
+  trajectory_estimator.cpp
+  command_generator.cpp
+  executive.cpp
+  replanner.cpp
+  motion_tracker.cpp
+  mission.cpp
+  mission_output.cpp
+)
+add_library(mavplan::executive ALIAS mavplan_executive)
+target_link_libraries(mavplan_executive PUBLIC mavplan_framework mavplan_perception
+  PRIVATE Threads::Threads nlohmann_json::nlohmann_json)

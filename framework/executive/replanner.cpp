@@ -1,0 +1,159 @@
+#include <mavplan/executive/replanner.hpp>
+#include <mavplan/ompl_collision.hpp>
+#include <mavplan/path_processing.hpp>
+#include <mavplan/registry.hpp>
+
+#include <ompl/base/Planner.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+namespace mavplan::executive {
+
+namespace {
+RobotBody inflated(const RobotBody& body, double margin_m) {
+  RobotBody b = body;
+  b.radius_m += margin_m;
+  b.size_m += Vec3::Constant(2.0 * margin_m);
+  return b;
+}
+}  // namespace
+
+namespace {
+// One planner run start -> goal with `body`; the rest of the request (bounds, target) as given.
+ReplanOutcome planOnce(const PlannerRegistry& registry, const std::string& id, const ReplannerConfig& config,
+                       const ReplanRequest& request, const Vec3& start_p, const Vec3& goal_p,
+                       const Aabb& bounds, const RobotBody& body, const ObstacleQueryPtr& snapshot) {
+  ReplanOutcome out;
+  const PlannerInstance& instance = registry.planner(id);
+  auto si = makeSpaceInformation(bounds, snapshot, body);
+  PlanningContext context;
+  context.obstacles = snapshot;
+  context.robot = body;
+  context.bounds = bounds;
+  context.start = start_p;
+  context.goal = goal_p;
+  context.target_trajectory = request.target.size() >= 2 ? request.target : Path3{start_p, goal_p};
+  ConfiguredPlanner configured = registry.makePlanner(id, si, context);
+
+  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+  fromVec3(start_p, start.get());
+  fromVec3(goal_p, goal.get());
+  pdef->setStartAndGoalStates(start, goal);
+  auto objective = std::make_shared<ompl::base::PathLengthOptimizationObjective>(si);
+  if (instance.termination == Termination::FirstSolution)
+    objective->setCostThreshold(objective->infiniteCost());
+  pdef->setOptimizationObjective(objective);
+  configured.planner->setProblemDefinition(pdef);
+  configured.planner->setup();
+  auto ptc = ompl::base::timedPlannerTerminationCondition(config.time_limit_s);
+  if (instance.termination == Termination::FirstSolution)
+    ptc = ompl::base::plannerOrTerminationCondition(ptc,
+                                                    ompl::base::exactSolnPlannerTerminationCondition(pdef));
+  const auto t0 = std::chrono::steady_clock::now();
+  const ompl::base::PlannerStatus status = configured.planner->solve(ptc);
+  out.planner_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (status != ompl::base::PlannerStatus::EXACT_SOLUTION || !pdef->hasSolution()) {
+    out.message = std::string("planner ") + id + ": " + status.asString();
+    return out;
+  }
+  Path3 raw;
+  for (const ompl::base::State* s :
+       pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>()->getStates())
+    raw.push_back(toVec3(s));
+  out.path = smoothPath(raw, instance.smoothing, *snapshot, body, si).path;
+  out.solved = out.path.size() >= 2;
+  return out;
+}
+
+// The closest point within max_m of p that is free for `inflated`, reachable from p in a
+// straight line free for `plain` (the vehicle's true body), inside `bounds`.
+std::optional<Vec3> nearestFreeStart(const ObstacleQuery& map, const Vec3& p, const RobotBody& inflated,
+                                     const RobotBody& plain, const Aabb& bounds, double max_m) {
+  for (double r = 0.1; r <= max_m + 1e-9; r += 0.1)
+    for (int e = -1; e <= 1; ++e)
+      for (int k = 0; k < 16; ++k) {
+        const double az = k * M_PI / 8.0, el = e * M_PI / 6.0;
+        const Vec3 q = p + r * Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+        if ((q.array() < bounds.min.array()).any() || (q.array() > bounds.max.array()).any()) continue;
+        if (map.isFree(q, inflated) && map.isSegmentFree(p, q, plain)) return q;
+      }
+  return std::nullopt;
+}
+}  // namespace
+
+ReplanOutcome replanOnSnapshot(const PlannerRegistry& registry, const ReplannerConfig& config,
+                               const ReplanRequest& request, const ObstacleQueryPtr& snapshot) {
+  ReplanOutcome out;
+  if (!snapshot) {
+    out.message = "no map snapshot";
+    return out;
+  }
+  const std::string id = config.planner_id.empty() ? registry.defaultPlannerId() : config.planner_id;
+
+  // The planning volume: everything the request spans, plus a margin, above the floor.
+  Aabb bounds{request.start, request.start};
+  auto grow = [&](const Vec3& p) {
+    bounds.min = bounds.min.cwiseMin(p);
+    bounds.max = bounds.max.cwiseMax(p);
+  };
+  grow(request.goal);
+  for (const Vec3& p : request.target) grow(p);
+  bounds.min -= Vec3::Constant(config.bounds_margin_m);
+  bounds.max += Vec3::Constant(config.bounds_margin_m);
+  bounds.min.z() = std::max(bounds.min.z(),
+                            std::min(config.min_altitude_m, std::min(request.start.z(), request.goal.z())));
+  bounds.max.z() = std::min(bounds.max.z(),
+                            std::max(config.max_altitude_m, std::max(request.start.z(), request.goal.z())));
+
+  const RobotBody inflated_body = inflated(config.body, config.safety_margin_m);
+  RobotBody body = inflated_body;
+  // A start inside the margin (the vehicle drifted, or a mover's prediction reaches it): plan
+  // from the nearest point clear of the margin, reached by a short straight hop. Planning the
+  // whole path with the plain body instead leaves the sampler squeezed through the margin and
+  // is what made replans time out again and again (docs/fly/README.md).
+  Vec3 start = request.start;
+  std::optional<Vec3> hop_from;
+  if (!snapshot->isFree(start, body) && config.start_escape_m > 0.0)
+    if (auto q = nearestFreeStart(*snapshot, start, body, config.body, bounds, config.start_escape_m)) {
+      hop_from = start;
+      start = *q;
+    }
+  if (!snapshot->isFree(start, body) || !snapshot->isFree(request.goal, body)) body = config.body;
+  if (!snapshot->isFree(start, body)) {
+    out.message = "start is occupied in the map";
+    return out;
+  }
+  if (!snapshot->isFree(request.goal, body)) {
+    out.message = "goal is occupied in the map";
+    return out;
+  }
+  out = planOnce(registry, id, config, request, start, request.goal, bounds, body, snapshot);
+  if (!out.solved && !config.fallback_planner_id.empty() && config.fallback_planner_id != id) {
+    // A different planner (by default bidirectional RRT-Connect) for the cases the primary
+    // one cannot solve within the limit; its time adds to the planner time.
+    const double first_s = out.planner_time_s;
+    const std::string first_message = out.message;
+    out = planOnce(registry, config.fallback_planner_id, config, request, start, request.goal, bounds, body,
+                   snapshot);
+    out.planner_time_s += first_s;
+    if (!out.solved) out.message = first_message + "; fallback " + out.message;
+  }
+  if (out.solved && hop_from) out.path.insert(out.path.begin(), *hop_from);
+  return out;
+}
+
+Replanner makeRegistryReplanner(std::shared_ptr<const PlannerRegistry> registry, ReplannerConfig config) {
+  return [registry = std::move(registry), config = std::move(config)](const ReplanRequest& request,
+                                                                      const ObstacleQueryPtr& snapshot) {
+    return replanOnSnapshot(*registry, config, request, snapshot);
+  };
+}
+
+}  // namespace mavplan::executive

@@ -1,0 +1,166 @@
+#pragma once
+// The paper's five-thread replanning executive (clouds -> pipeline -> map; odometry -> P_current;
+// trajectory estimator; planner; command publisher) with an explicit state machine and a safety
+// watchdog. The threading protocol is documented at the top of executive.cpp.
+#include <mavplan/drone.hpp>
+#include <mavplan/executive/command_generator.hpp>
+#include <mavplan/executive/motion_tracker.hpp>
+#include <mavplan/executive/trajectory_estimator.hpp>
+#include <mavplan/map.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mavplan::executive {
+
+enum class ExecState {
+  Idle,
+  TakingOff,
+  Following,
+  Replanning,
+  Hovering,
+  EmergencyStop,
+  Evading,
+  Done,
+  Failed
+};
+const char* toString(ExecState state);
+
+struct ExecutiveConfig {
+  EstimatorConfig estimator;
+  ControllerConfig controller;
+  // Moving obstacles: tracked from the scans, predicted in the conflict check and the planner,
+  // evaded when one closes in. enabled = false: the paper (every obstacle static).
+  MotionConfig motion;
+  double odometry_rate_hz = 15.0;                                        // the paper's P_current update rate
+  double estimator_rate_hz = 20.0;                                       // estimator cycles per second
+  double takeoff_altitude_m = std::numeric_limits<double>::quiet_NaN();  // NaN: the first waypoint's z
+  // Paper: zero velocity while a replan is in flight. true: keep flying the old path while the
+  // first conflict on it is further than keep_flying_min_distance_m ahead.
+  bool keep_flying_while_replanning = false;
+  double keep_flying_min_distance_m = 2.5;
+  double fail_safe_distance_m = 0.2;  // mapped obstacle closer than this to the body: stop (< safety margin)
+  double escape_speed_mps = 0.5;      // then back away from it at this speed until clear
+  // A mapped obstacle closing in (faster than the vehicle's own speed explains) that would touch
+  // within this time also triggers the fail-safe escape. 0 (default) disables: in 8 seeds of
+  // forest_moving it did not reduce collisions (docs/fly/README.md).
+  double evade_time_to_contact_s = 0.0;
+  double odometry_timeout_s = 0.5;    // clock seconds without odometry: hover
+  double cloud_timeout_s = 1.5;       // clock seconds without a cloud: hover (blind)
+  double planner_timeout_s = 2.0;     // wall seconds for one replan before it counts as failed
+  double retry_delay_s = 0.5;         // clock seconds hovering after a failure before retrying
+  int max_consecutive_failures = 40;  // then the mission fails
+  int backoff_after_failures = 3;     // every this many consecutive failures back off (0: never)
+  double backoff_s = 1.5;             // clock seconds backing off along the flown path (escape speed)
+  double mission_timeout_s = 600.0;   // clock seconds from take-off
+  double first_odometry_timeout_s = 10.0;
+  void validate() const;  // std::invalid_argument naming the bad field
+};
+
+// A replan: the request plus the map snapshot it was found in -> the smoothed T_projected.
+struct ReplanOutcome {
+  bool solved = false;
+  Path3 path;                   // smoothed, request.start -> request.goal
+  double planner_time_s = 0.0;  // wall time inside the planner
+  std::string message;
+};
+using Replanner = std::function<ReplanOutcome(const ReplanRequest&, const ObstacleQueryPtr& snapshot)>;
+
+// Sensor-frame cloud + sensor pose -> world-frame cloud for the map (the perception pipeline).
+using CloudProcessor = std::function<PointCloud(const PointCloud& sensor_frame, const Pose& sensor_pose)>;
+// The default processor: transform to the world frame, nothing else.
+PointCloud transformToWorld(const PointCloud& sensor_frame, const Pose& sensor_pose);
+
+struct ExecEvent {
+  double t_s = 0.0;  // clock
+  std::string type;  // state, conflict, replan, replan_failed, watchdog, error, ...
+  std::string detail;
+  double latency_ms =
+      std::numeric_limits<double>::quiet_NaN();  // conflict found -> new T_online in use (wall)
+  double planner_time_ms = std::numeric_limits<double>::quiet_NaN();  // inside the planner (wall)
+};
+
+struct TrajectorySample {
+  double t_s = 0.0;
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity_mps = Vec3::Zero();
+  double yaw_rad = 0.0;
+};
+
+struct CommandSample {
+  double t_s = 0.0;
+  VelocityCommand command;
+  ExecState state = ExecState::Idle;
+};
+
+struct ReplanRecord {
+  std::uint64_t id = 0;
+  double t_s = 0.0;
+  bool solved = false;
+  Path3 path;
+  double latency_ms = std::numeric_limits<double>::quiet_NaN();
+  double planner_time_ms = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct ExecutiveResult {
+  ExecState final_state = ExecState::Idle;
+  std::string reason;  // why it ended
+  Path3 target;        // T_target
+  std::vector<ExecEvent> events;
+  std::vector<TrajectorySample> trajectory;
+  std::vector<CommandSample> commands;
+  std::vector<ReplanRecord> replans;
+  double takeoff_s = 0.0, end_s = 0.0;  // clock
+  std::size_t clouds = 0;
+  std::size_t planner_failures = 0;
+};
+
+struct Progress {
+  double t_s = 0.0;
+  double distance_to_go_m = 0.0;
+  std::size_t replans = 0;
+  ExecState state = ExecState::Idle;
+};
+
+// The safety watchdog as a pure function (the estimator thread applies it every cycle).
+enum class WatchdogVerdict { Ok, StaleOdometry, StaleClouds, PlannerTimeout, FailSafe };
+const char* toString(WatchdogVerdict verdict);
+struct WatchdogInput {
+  double now_s = 0.0;
+  double last_odometry_s = -1e300;
+  double last_cloud_s = -1e300;
+  bool replan_pending = false;
+  double replan_wall_age_s = 0.0;
+  double clearance_m = std::numeric_limits<double>::infinity();  // mapped obstacles to the body
+};
+// Most severe first: fail-safe, stale odometry, stale clouds, planner timeout.
+WatchdogVerdict checkWatchdog(const WatchdogInput& input, const ExecutiveConfig& config);
+
+class Executive {
+ public:
+  Executive(std::shared_ptr<DroneInterface> drone, std::shared_ptr<ObstacleMap> map, Path3 waypoints,
+            ExecutiveConfig config, Replanner replanner, CloudProcessor processor = transformToWorld);
+  ~Executive();
+  Executive(const Executive&) = delete;
+  Executive& operator=(const Executive&) = delete;
+
+  // Flies the mission: starts the drone and the five threads, takes off, follows, returns when
+  // done, failed, timed out or stopped. Call once.
+  ExecutiveResult run();
+  // From any thread (e.g. a signal watcher): ends run() soon, with the vehicle hovering.
+  void requestStop();
+  // Called from the estimator thread about once per clock second.
+  void setProgressCallback(std::function<void(const Progress&)> callback);
+  ExecState state() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mavplan::executive

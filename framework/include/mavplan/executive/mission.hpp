@@ -1,0 +1,99 @@
+#pragma once
+// Missions: a YAML file naming the drone, map, perception, planner, estimator and controller
+// settings and the waypoints; runMission() flies it with the Executive and measures the flight.
+// `mavplan fly` is a thin CLI over these; a `kind: mission` bench can call runMission directly.
+//
+//   name: forest_moving                              # optional; default the file stem
+//   drone: {type: mavplan::SimDrone, params: {world_file: ../sim_worlds/forest_moving.yaml}}
+//   map: {type: mavplan::RTreeMap, params: {resolution_m: 0.2}}
+//   perception: ../perception.yaml | {merge_scans: 3, ...}   # a file with a `perception:` key, or the block
+//   planner: improved_rrtstar                        # registry id
+//   planners: ../planners.yaml                       # optional registry file
+//   robot: {radius_m: 0.3}
+//   estimator: {split_distance_m, replanning_distance_m, delta_m, obs_avoid_distance_m, spline_step_m,
+//               safety_margin_m}
+//   controller: {max_speed_mps, max_accel_mps2, max_yaw_rate_rps, yaw_gain_per_s, command_rate_hz}
+//   executive: {odometry_rate_hz, estimator_rate_hz, takeoff_altitude_m, keep_flying_while_replanning,
+//               keep_flying_min_distance_m, fail_safe_distance_m, escape_speed_mps, evade_time_to_contact_s,
+//               retry_delay_s, max_consecutive_failures, planner_time_limit_s, planning_margin_m,
+//               min_altitude_m, max_altitude_m}
+//   timeouts: {mission_s, odometry_s, clouds_s, planner_s, first_odometry_s}
+//   waypoints: [[0, 0, 2], [50, 0, 2]]   | waypoints: {csv: path.csv}
+#include <mavplan/config.hpp>
+#include <mavplan/executive/executive.hpp>
+#include <mavplan/executive/replanner.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+namespace mavplan::executive {
+
+struct MissionSpec {
+  std::string name;
+  std::string source;  // the mission file
+  std::string drone_type;
+  ParamValues drone_params;  // validated against the plugin's specs
+  std::string map_type;
+  ParamValues map_params;
+  std::optional<ConfigNode> perception;  // the perception block (readPipelineConfig); none: transform only
+  std::string planners_file;             // registry file; empty: PlannerRegistry::defaultFile()
+  ExecutiveConfig executive;
+  ReplannerConfig replanner;
+  Path3 waypoints;
+};
+
+// Throws ConfigError (file:line:col, key path) on any bad or unknown key, unknown plugin type
+// (listing the known ones) or bad parameter value.
+MissionSpec loadMission(const std::string& path);
+
+struct MissionOptions {
+  std::optional<std::uint64_t> seed;   // drone `seed` param and OMPL's RNG
+  std::optional<double> speed;         // drone `real_time_factor`
+  std::optional<std::string> planner;  // registry id
+  std::optional<std::string> map_type;
+  std::function<void(const Progress&)> progress;
+  const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT) to end the flight early
+};
+
+struct Percentiles {
+  double p50 = 0.0, p99 = 0.0, max = 0.0;
+  std::size_t count = 0;
+};
+Percentiles percentiles(std::vector<double> values);  // nearest-rank; zeros when empty
+
+struct MissionResult {
+  std::string name;
+  std::string planner_id;
+  std::string map_type;
+  std::uint64_t seed = 0;
+  double speed = 1.0;
+  bool reached_goal = false;
+  std::size_t collisions = 0;
+  double min_clearance_m = std::numeric_limits<double>::quiet_NaN();
+  double flight_time_s = 0.0;
+  double distance_m = 0.0;
+  std::size_t replans = 0;  // solved replans whose T_projected was put in use
+  std::size_t replan_failures = 0;
+  Percentiles replan_latency_ms;
+  Percentiles planner_time_ms;
+  double path_cost = std::numeric_limits<double>::quiet_NaN();  // flown path vs T_target
+  double command_rate_hz = 0.0;                                 // measured on the drone's clock
+  std::string final_state;
+  std::string reason;
+  ExecutiveResult run;
+  std::optional<WorldSketch> sketch;
+};
+
+MissionResult runMission(const MissionSpec& spec, const MissionOptions& options = {});
+
+// summary.json, trajectory.csv, commands.csv, events.csv, target.csv, flight.svg into `dir`
+// (created). Throws std::runtime_error naming the file on failure.
+void writeMissionOutputs(const MissionResult& result, const std::string& dir);
+std::string summaryJson(const MissionResult& result);
+// The picture: top view (x-y) above side view (x-z).
+void writeFlightSvg(const MissionResult& result, const std::string& path);
+
+}  // namespace mavplan::executive

@@ -1,0 +1,116 @@
+#pragma once
+// Motion awareness for the replanning executive (pure logic, no threads):
+//   1. clusterPoints(): one lidar scan in the world frame -> compact clusters (voxel grid,
+//      26-connected components; the ground and wide clusters such as walls are dropped);
+//   2. MotionTracker: clusters of consecutive scans associated by nearest centroid; a track's
+//      velocity is the least-squares slope of its centroid over the last velocity_window_s, and
+//      a track moving faster than min_speed_mps is a mover;
+//   3. predictMovers(): wraps a map snapshot so each mover also occupies the stretch it will
+//      sweep around the time the vehicle could get there (arrival time = distance from the
+//      vehicle / planning speed, +- time_window_s, up to prediction_horizon_s). The estimator's
+//      conflict check and the planner's validity check both use this wrapped snapshot;
+//   4. chooseEvasion(): a mover due to come closer than evade_distance_m within evade_horizon_s
+//      -> the escape direction (in the horizontal plane) that keeps the most distance from every
+//      mover over the horizon while staying free in the map.
+// The paper treats every obstacle as static; MotionConfig::enabled = false keeps that.
+#include <mavplan/map.hpp>
+#include <mavplan/obstacle_query.hpp>
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace mavplan::executive {
+
+struct MotionConfig {
+  bool enabled = false;               // false: the paper's static-obstacle behaviour
+  double voxel_m = 0.3;               // clustering grid
+  double min_height_m = 0.4;          // points below are ground
+  double max_range_m = 15.0;          // points further from the sensor are ignored
+  double max_cluster_extent_m = 2.0;  // wider clusters (walls, merged trunks) are static
+  int min_cluster_points = 3;         // fewer: noise
+  double association_gate_m = 1.0;    // a cluster joins the nearest predicted track within this
+  double velocity_window_s = 0.6;     // centroid history used for the velocity fit
+  double min_track_span_s = 0.3;      // history needed before a velocity is trusted
+  double min_speed_mps = 0.35;        // slower tracks are static (viewpoint wobble of trunks)
+  double max_speed_mps = 6.0;         // faster: a wrong association, ignored
+  double track_timeout_s = 0.6;       // a track unseen this long is dropped
+  double inflation_m = 0.3;           // added to a mover's radius (lidar sees only one face)
+  double prediction_horizon_s = 3.0;  // how far ahead movers are predicted
+  double time_window_s = 1.0;         // slack around the vehicle's arrival time
+  double planning_speed_mps = 1.5;    // vehicle speed assumed for arrival times
+  double evade_horizon_s = 2.0;       // look-ahead of the evasion check
+  double evade_distance_m = 0.5;      // predicted body-to-mover gap that triggers evasion
+  double evade_speed_mps = 1.5;       // escape speed
+  void validate() const;              // std::invalid_argument naming the bad field
+};
+
+struct Cluster {
+  Vec3 centroid = Vec3::Zero();
+  double radius_m = 0.0;  // horizontal, centroid to the furthest point
+  double z_min = 0.0, z_max = 0.0;
+  std::size_t points = 0;
+};
+
+// Compact clusters of one scan (world frame), seen from `sensor`.
+std::vector<Cluster> clusterPoints(const std::vector<Eigen::Vector3f>& points, const Vec3& sensor,
+                                   const MotionConfig& config);
+
+struct MovingObstacle {
+  int id = 0;
+  Vec3 center = Vec3::Zero();  // at stamp_s
+  Vec3 velocity_mps = Vec3::Zero();
+  double radius_m = 0.0;  // horizontal, inflation included
+  double z_min = 0.0, z_max = 0.0;
+  double stamp_s = 0.0;
+  Vec3 centerAt(double t_s) const { return center + velocity_mps * (t_s - stamp_s); }
+};
+
+class MotionTracker {
+ public:
+  explicit MotionTracker(MotionConfig config);
+  // One scan in the world frame (not merged, not cropped) and the sensor position.
+  void update(const PointCloud& world_scan, const Vec3& sensor);
+  // The tracks currently moving faster than min_speed_mps.
+  std::vector<MovingObstacle> movers() const;
+  std::size_t tracks() const { return tracks_.size(); }
+
+ private:
+  struct Track {
+    int id = 0;
+    std::deque<std::pair<double, Cluster>> history;  // (stamp, cluster), oldest first
+    Vec3 velocity = Vec3::Zero();
+    bool velocity_valid = false;
+  };
+  void fitVelocity(Track& track) const;
+  MotionConfig config_;
+  std::vector<Track> tracks_;
+  int next_id_ = 1;
+};
+
+// Horizontal distance from p to the segment a-b (z ignored).
+double distanceToSegment2d(const Vec3& p, const Vec3& a, const Vec3& b);
+// Horizontal distance between segments a0-a1 and b0-b1 (z ignored).
+double segmentDistance2d(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1);
+
+// `base` plus the movers' predicted occupancy as seen from the vehicle at `origin` at `now_s`.
+ObstacleQueryPtr predictMovers(ObstacleQueryPtr base, std::vector<MovingObstacle> movers, const Vec3& origin,
+                               double now_s, const MotionConfig& config);
+
+struct EvasionDecision {
+  bool evade = false;
+  Vec3 direction = Vec3::Zero();  // unit, horizontal
+  int mover_id = 0;
+  double time_to_closest_s = 0.0;
+  double predicted_gap_m = 0.0;  // body surface to mover surface at the closest approach
+};
+// Vehicle at `p` with velocity `velocity_mps`; `map` (may be null) vetoes escape directions
+// blocked, for the body plus map_margin_m, from 0.4 m out (the mover's own mapped points sit
+// beside the body) to max(0.5 m, the distance the escape covers in 1 s).
+EvasionDecision chooseEvasion(const Vec3& p, const Vec3& velocity_mps,
+                              const std::vector<MovingObstacle>& movers, double now_s, const RobotBody& body,
+                              const ObstacleQuery* map, const MotionConfig& config,
+                              double map_margin_m = 0.0);
+
+}  // namespace mavplan::executive

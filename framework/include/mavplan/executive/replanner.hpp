@@ -1,0 +1,39 @@
+#pragma once
+// The planner thread's work: one replan request on one map snapshot, with a planner instance
+// from the registry (any planner id of config/planners.yaml), smoothed as that instance says.
+#include <mavplan/executive/executive.hpp>
+
+#include <memory>
+#include <string>
+
+namespace mavplan {
+class PlannerRegistry;
+}
+
+namespace mavplan::executive {
+
+struct ReplannerConfig {
+  std::string planner_id;     // empty: the registry's default planner
+  double time_limit_s = 0.5;  // per replan
+  RobotBody body = RobotBody::sphere(0.3);
+  double safety_margin_m = 0.3;  // the body is inflated by this for planning
+  double bounds_margin_m = 4.0;  // planning volume: the request's points +- this
+  double min_altitude_m = 0.5;   // planning volume floor (keeps replans off the ground)
+  double max_altitude_m = 1e9;   // and ceiling
+  // Tried when planner_id fails (empty: none). Same time limit, same body, same volume.
+  std::string fallback_planner_id = "rrtconnect";
+  // A start inside the inflated body's margin is moved to the nearest point clear of it within
+  // this distance (0: off, plan with the plain body instead), and the hop prepended to the path.
+  double start_escape_m = 1.0;
+};
+
+// Plans request.start -> request.goal on `snapshot` (the body inflated by the safety margin,
+// falling back to the plain body when the start or goal sits inside the margin), with
+// request.target as the target trajectory. Not thread-safe per call site only in that OMPL's
+// global RNG is shared; one planner thread uses it.
+ReplanOutcome replanOnSnapshot(const PlannerRegistry& registry, const ReplannerConfig& config,
+                               const ReplanRequest& request, const ObstacleQueryPtr& snapshot);
+
+Replanner makeRegistryReplanner(std::shared_ptr<const PlannerRegistry> registry, ReplannerConfig config);
+
+}  // namespace mavplan::executive

@@ -1,0 +1,101 @@
+#pragma once
+// The paper's trajectory estimator ("Trajectory Estimation"), as pure logic with no threads:
+//   waypoints -> Eq. 1 split (no segment longer than split_distance_m) -> normalised quadratic
+//   B-spline (Cox-de Boor, mavplan/bspline.hpp) -> T_target;
+//   T_target = T_online (the window: points within replanning_distance_m along the path from
+//   P_current) + T_rest; P_next = front of T_online, popped when |P_current - P_next| < delta_m;
+//   every update checks T_online inside the avoid zone (obs_avoid_distance_m along the path
+//   from P_current) against a map snapshot and, on a conflict, produces ONE replan request
+//   (P_current -> end of T_online) until its result (T_projected, replacing T_online) or its
+//   failure is reported back.
+#include <mavplan/obstacle_query.hpp>
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+
+namespace mavplan::executive {
+
+struct EstimatorConfig {
+  double split_distance_m = 1.0;        // Eq. 1: longest segment of the split waypoints
+  double replanning_distance_m = 10.0;  // length of the T_online window
+  double delta_m = 0.6;                 // pop P_next when closer than this
+  double obs_avoid_distance_m = 5.0;    // avoid zone along T_online checked each cycle
+  int spline_degree = 2;                // the paper's quadratic (order-3) B-spline
+  double spline_step_m = 0.5;           // sampling step of T_target along the spline
+  RobotBody body = RobotBody::sphere(0.3);
+  double safety_margin_m = 0.3;  // added to the body for the conflict check (replans keep it)
+  // Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+// Eq. 1: between p1 and p2 further apart than `split_distance_m`, an intermediate point at
+// split_distance_m from p1 in the direction (theta, phi) of p2 - p1 (spherical angles); repeated
+// from the new point. The last piece of each segment is <= split_distance_m.
+Path3 splitWaypoints(const Path3& waypoints, double split_distance_m);
+
+// Reads waypoints from a CSV file of `x,y,z` rows (an optional header row of non-numbers is
+// skipped; '#' starts a comment). Throws ConfigError naming file:line on bad rows.
+Path3 readWaypointsCsv(const std::string& path);
+
+struct ReplanRequest {
+  std::uint64_t id = 0;
+  Vec3 start = Vec3::Zero();  // P_current when the conflict was found
+  Vec3 goal = Vec3::Zero();   // end of T_online (moved along the path past occupied points)
+  Path3 target;               // T_online from start to goal: the path the replan should hug
+  Vec3 conflict_point = Vec3::Zero();
+  double conflict_distance_m = 0.0;  // along the path from P_current to the first conflict
+};
+
+struct EstimatorUpdate {
+  std::size_t popped = 0;                // waypoints popped this update
+  bool done = false;                     // T_online and T_rest are empty: goal reached
+  bool conflict = false;                 // T_online blocked inside the avoid zone
+  std::optional<ReplanRequest> request;  // set on the update that found a new conflict
+  double conflict_distance_m = 0.0;      // when conflict
+  std::string error;                     // non-empty: the goal itself is blocked, no replan can help
+};
+
+class TrajectoryEstimator {
+ public:
+  TrajectoryEstimator(const Path3& waypoints, const EstimatorConfig& config);
+
+  const EstimatorConfig& config() const { return config_; }
+  const Path3& target() const { return target_; }  // T_target
+  const std::deque<Vec3>& online() const { return online_; }
+  const std::deque<Vec3>& rest() const { return rest_; }
+  std::optional<Vec3> next() const;  // P_next
+  bool finished() const { return online_.empty() && rest_.empty(); }
+  bool replanPending() const { return pending_.has_value(); }
+  std::optional<std::uint64_t> pendingId() const;
+  // True when P_next is the last point of the whole trajectory (commands slow down for it).
+  bool nextIsFinal() const { return rest_.empty() && online_.size() == 1; }
+  // Remaining path length from `p` through T_online and T_rest.
+  double distanceToGo(const Vec3& p) const;
+  // The speed at `p` from which the vehicle can still follow the path ahead with at most
+  // `max_accel_mps2` along and across it: slows for turns (v^2 = a / curvature) and for the
+  // end of the trajectory (v^2 = 2 a d), looking as far ahead as braking from `max_speed_mps`.
+  double speedLimit(const Vec3& p, double max_speed_mps, double max_accel_mps2) const;
+
+  // One estimator cycle at P_current with the latest map snapshot (may be null: no map yet).
+  EstimatorUpdate update(const Vec3& p_current, const ObstacleQuery* snapshot);
+
+  // The planner's answer to request `id` (stale ids are ignored, returning false):
+  // `projected` (smoothed, from the request start to its goal) replaces T_online, resampled so
+  // no segment exceeds split_distance_m, with the points already behind `p_current` dropped.
+  bool applyReplan(std::uint64_t id, const Path3& projected, const Vec3& p_current);
+  // The planner failed or timed out: clears the request so the next update may ask again.
+  bool replanFailed(std::uint64_t id);
+
+ private:
+  void refill(const Vec3& p_current);
+  EstimatorConfig config_;
+  Path3 target_;
+  std::deque<Vec3> online_;
+  std::deque<Vec3> rest_;
+  std::optional<ReplanRequest> pending_;
+  std::uint64_t next_id_ = 1;
+};
+
+}  // namespace mavplan::executive

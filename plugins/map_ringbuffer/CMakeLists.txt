@@ -1,0 +1,1 @@
+mavplan_add_plugin(mavplan_map_ringbuffer SOURCES ringbuffer_map.cpp)

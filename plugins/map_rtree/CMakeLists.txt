@@ -1,0 +1,1 @@
+mavplan_add_plugin(mavplan_map_rtree SOURCES rtree_map.cpp)

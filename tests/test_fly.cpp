@@ -1,0 +1,131 @@
+// Integration: short missions flown by the executive with the simulator drone (lidar, perception
+// pipeline, R-tree map, a registry planner), at a high real-time factor to keep test time small.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mavplan/errors.hpp>
+#include <mavplan/executive/mission.hpp>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using namespace mavplan::executive;
+
+const std::string kDir = std::string(MAVPLAN_TEST_DATA_DIR) + "/fly";
+
+std::string write(const std::string& name, const std::string& text) {
+  std::filesystem::create_directories(kDir);
+  const std::string path = kDir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// A 24 m line at 2 m, with two trunks on it and/or a ball crossing it at x = 16.
+std::string shortMission(bool trunks, bool ball, const std::string& extra = "") {
+  std::string world = "bounds: {min: [-5, -10, 0], max: [30, 10, 10]}\nground: true\n";
+  if (trunks)
+    world += R"(obstacles:
+  - {type: cylinder, center: [7, 0.2, 3], radius: 0.25, height: 6}
+  - {type: cylinder, center: [11, -0.3, 3], radius: 0.3, height: 6}
+)";
+  if (ball)
+    world += R"(moving_obstacles:
+  - shape: {type: sphere, radius: 0.4}
+    motion: {pattern: line, from: [16, -6, 2], to: [16, 6, 2], speed_mps: 1.0}
+)";
+  const std::string tag = std::string(trunks ? "t" : "") + (ball ? "b" : "") + (extra.empty() ? "" : "m");
+  write("short_world_" + tag + ".yaml", world);
+  return write("short_" + tag + ".yaml", R"(name: short
+drone: {type: mavplan::SimDrone, params: {world_file: short_world_)" +
+                                             tag + R"(.yaml, real_time_factor: 6}}
+map: {type: mavplan::RTreeMap}
+perception: {merge_scans: 3, obs_avoid_distance_m: 5.0, resolution_m: 0.2, ground: {method: height, height_m: 0.3}}
+planner: rrtconnect
+planners: )" + std::string(MAVPLAN_SOURCE_DIR) +
+                                             R"(/config/planners.yaml
+estimator: {replanning_distance_m: 8.0, obs_avoid_distance_m: 5.0, delta_m: 0.6}
+controller: {max_speed_mps: 1.5, max_accel_mps2: 2.0}
+timeouts: {mission_s: 120}
+waypoints: [[0, 0, 2], [24, 0, 2]]
+)" + extra);
+}
+
+void flySeeds(const std::string& mission, std::initializer_list<std::uint64_t> seeds, bool expect_replans) {
+  const MissionSpec spec = loadMission(mission);
+  for (std::uint64_t seed : seeds) {
+    MissionOptions options;
+    options.seed = seed;
+    const MissionResult r = runMission(spec, options);
+    if (!r.reached_goal || r.collisions > 0)  // what happened, for the log
+      for (const auto& e : r.run.events)
+        std::cerr << "  " << e.t_s << " " << e.type << " " << e.detail << "\n";
+    EXPECT_TRUE(r.reached_goal) << "seed " << seed << ": " << r.final_state << " " << r.reason;
+    EXPECT_EQ(r.collisions, 0u) << "seed " << seed;
+    if (expect_replans) EXPECT_GE(r.replans, 1u) << "seed " << seed << ": the trunks are on the path";
+    EXPECT_GT(r.min_clearance_m, 0.0);
+    EXPECT_GT(r.distance_m, 20.0);
+    EXPECT_GT(r.run.clouds, 10u);
+    ASSERT_TRUE(r.sketch);
+    if (seed == *seeds.begin()) {
+      const std::string out = kDir + "/out";
+      writeMissionOutputs(r, out);
+      for (const char* f : {"summary.json", "trajectory.csv", "commands.csv", "events.csv", "flight.svg"})
+        EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+      const auto j = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+      for (const char* k : {"reached_goal", "collisions", "min_clearance_m", "flight_time_s", "distance_m",
+                            "replans", "replan_latency_ms", "planner_time_ms", "path_cost"})
+        EXPECT_TRUE(j.contains(k)) << k;
+      EXPECT_TRUE(j["replan_latency_ms"].contains("p99"));
+    }
+  }
+}
+
+TEST(Fly, StaticTrunksOnThePathSeveralSeeds) { flySeeds(shortMission(true, false), {1, 2, 3}, true); }
+
+TEST(Fly, AMovingObstacleCrossesThePath) {
+  const std::string mission = shortMission(false, true);
+  flySeeds(mission, {1, 2}, false);
+}
+
+TEST(Fly, AMovingObstacleCrossesThePathMotionAware) {
+  const std::string mission = shortMission(false, true, "motion: {enabled: true}\n");
+  EXPECT_TRUE(loadMission(mission).executive.motion.enabled);
+  flySeeds(mission, {1, 2}, false);
+  // Its parameters are checked like the others.
+  const std::string bad = shortMission(false, true, "motion: {enabled: true, voxel_m: 0}\n");
+  try {
+    loadMission(bad);
+    FAIL() << "accepted voxel_m: 0";
+  } catch (const mavplan::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("voxel_m"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Fly, BadMissionFilesNameTheProblem) {
+  const std::string base = shortMission(true, true);
+  std::string text;
+  {
+    std::ifstream in(base);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto expectError = [&](const std::string& from, const std::string& to, const std::string& message) {
+    std::string t = text;
+    const auto at = t.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    try {
+      loadMission(write("bad.yaml", t));
+      FAIL() << "accepted: " << to;
+    } catch (const mavplan::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  expectError("max_speed_mps: 1.5", "max_sped_mps: 1.5", "max_sped_mps");
+  expectError("mavplan::RTreeMap", "mavplan::NoSuchMap", "mavplan::NoSuchMap");
+  expectError("real_time_factor: 6", "real_time_factor: -6", "real_time_factor");
+  expectError("[[0, 0, 2], [24, 0, 2]]", "[[0, 0, 2]]", "two waypoints");
+}
+
+}  // namespace

@@ -1,0 +1,176 @@
+// Moving-obstacle clustering, tracking, prediction and evasion (pure logic, no threads).
+#include <mavplan/executive/motion_tracker.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+using namespace mavplan;
+using namespace mavplan::executive;
+
+namespace {
+
+// A map with no obstacles, or with everything at y > wall_y occupied.
+class HalfPlaneQuery final : public ObstacleQuery {
+ public:
+  explicit HalfPlaneQuery(double wall_y = 1e9) : wall_y_(wall_y) {}
+  bool isFree(const Vec3& p, const RobotBody& body) const override { return p.y() + body.radius_m < wall_y_; }
+  bool isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const override {
+    return isFree(a, body) && isFree(b, body);
+  }
+  double clearance(const Vec3& p, const RobotBody& body) const override {
+    return wall_y_ - p.y() - body.radius_m;
+  }
+  std::optional<NearestObstacle> nearestObstacle(const Vec3& p) const override {
+    if (wall_y_ > 1e8) return std::nullopt;
+    return NearestObstacle{Vec3(p.x(), wall_y_, p.z()), wall_y_ - p.y()};
+  }
+  std::vector<Vec3> obstaclesWithin(const Vec3&, double) const override { return {}; }
+  double resolution_m() const override { return 0.1; }
+
+ private:
+  double wall_y_;
+};
+
+// The lidar-facing half of a vertical cylinder of radius r centred at c, from z0 to z1.
+void addCylinder(std::vector<Eigen::Vector3f>& pts, const Vec3& c, double r, double z0, double z1) {
+  for (double z = z0; z <= z1 + 1e-9; z += 0.1)
+    for (int k = 0; k < 12; ++k) {
+      const double a = M_PI / 2 + k * M_PI / 11.0;  // the face towards -x
+      pts.emplace_back(static_cast<float>(c.x() + r * std::cos(a)),
+                       static_cast<float>(c.y() + r * std::sin(a)), static_cast<float>(z));
+    }
+}
+
+MotionConfig config() {
+  MotionConfig c;
+  c.enabled = true;
+  return c;
+}
+
+MovingObstacle mover(const Vec3& c, const Vec3& v, double radius = 0.5) {
+  MovingObstacle m;
+  m.id = 7;
+  m.center = c;
+  m.velocity_mps = v;
+  m.radius_m = radius;
+  m.z_min = 0.0;
+  m.z_max = 4.0;
+  return m;
+}
+
+}  // namespace
+
+TEST(MotionTracker, ClustersCompactObjectsAndDropsGroundAndWalls) {
+  std::vector<Eigen::Vector3f> pts;
+  addCylinder(pts, Vec3(5, 0, 0), 0.3, 1.0, 3.0);
+  addCylinder(pts, Vec3(5, 3, 0), 0.2, 1.0, 3.0);
+  for (double x = 0; x < 10; x += 0.1) pts.emplace_back(static_cast<float>(x), 0.0f, 0.05f);  // ground
+  for (double y = -8; y < -2; y += 0.1)  // a wall, 6 m wide
+    for (double z = 1; z < 3; z += 0.2) pts.emplace_back(8.0f, static_cast<float>(y), static_cast<float>(z));
+  const auto clusters = clusterPoints(pts, Vec3::Zero(), config());
+  ASSERT_EQ(clusters.size(), 2u);
+  for (const Cluster& c : clusters) {
+    EXPECT_NEAR(c.centroid.x(), 4.8, 0.15);
+    EXPECT_TRUE(std::abs(c.centroid.y()) < 0.2 || std::abs(c.centroid.y() - 3.0) < 0.2);
+    EXPECT_NEAR(c.z_min, 1.0, 1e-3);
+    EXPECT_NEAR(c.z_max, 3.0, 1e-3);
+    EXPECT_LT(c.radius_m, 0.35);
+  }
+}
+
+TEST(MotionTracker, EstimatesTheVelocityOfAMovingClusterAndIgnoresStaticOnes) {
+  MotionTracker tracker(config());
+  const Vec3 v(1.0, -0.5, 0.0);
+  for (int k = 0; k <= 8; ++k) {
+    const double t = 0.1 * k;
+    PointCloud scan;
+    scan.stamp_s = t;
+    addCylinder(scan.points, Vec3(6, 2, 0) + v * t, 0.3, 1.0, 3.0);  // the mover
+    addCylinder(scan.points, Vec3(6, -3, 0), 0.25, 0.5, 4.0);        // a trunk
+    tracker.update(scan, Vec3::Zero());
+  }
+  EXPECT_EQ(tracker.tracks(), 2u);
+  const auto movers = tracker.movers();
+  ASSERT_EQ(movers.size(), 1u);
+  EXPECT_NEAR(movers[0].velocity_mps.x(), 1.0, 0.05);
+  EXPECT_NEAR(movers[0].velocity_mps.y(), -0.5, 0.05);
+  EXPECT_NEAR(movers[0].center.y(), 2.0 - 0.4, 0.15);
+  EXPECT_GT(movers[0].radius_m, config().inflation_m);  // its own size plus the inflation
+  EXPECT_NEAR(movers[0].centerAt(1.8).x(), movers[0].center.x() + 1.0, 0.1);
+}
+
+TEST(MotionTracker, NeedsAShortHistoryBeforeCallingATrackMoving) {
+  MotionTracker tracker(config());
+  for (int k = 0; k < 2; ++k) {  // two scans 0.1 s apart: too short a span to trust
+    PointCloud scan;
+    scan.stamp_s = 0.1 * k;
+    addCylinder(scan.points, Vec3(6 + 0.2 * k, 0, 0), 0.3, 1.0, 3.0);
+    tracker.update(scan, Vec3::Zero());
+  }
+  EXPECT_TRUE(tracker.movers().empty());
+}
+
+TEST(MotionTracker, SegmentDistances) {
+  EXPECT_NEAR(distanceToSegment2d(Vec3(1, 1, 5), Vec3(0, 0, 0), Vec3(2, 0, 0)), 1.0, 1e-12);
+  EXPECT_NEAR(distanceToSegment2d(Vec3(3, 0, 0), Vec3(0, 0, 0), Vec3(2, 0, 0)), 1.0, 1e-12);
+  EXPECT_NEAR(segmentDistance2d(Vec3(0, -1, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0), Vec3(1, 0, 0)), 0.0, 1e-12);
+  EXPECT_NEAR(segmentDistance2d(Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0), Vec3(2, 2, 0)), 2.0, 1e-12);
+}
+
+TEST(MotionTracker, PredictionBlocksWhereTheMoverWillBeWhenTheVehicleArrives) {
+  MotionConfig c = config();
+  c.planning_speed_mps = 1.0;
+  c.time_window_s = 0.5;
+  c.prediction_horizon_s = 6.0;
+  // A mover 4 m ahead, 2 m to the side, crossing the path at 1 m/s.
+  const auto base = std::make_shared<HalfPlaneQuery>();
+  const auto q = predictMovers(base, {mover(Vec3(4, -2, 2), Vec3(0, 1, 0))}, Vec3(0, 0, 2), 0.0, c);
+  const RobotBody body = RobotBody::sphere(0.3);
+  // (4, 2) is ~4.5 s away at 1 m/s; the mover is then at (4, 2.5) +- 0.5 m: blocked.
+  EXPECT_FALSE(q->isFree(Vec3(4, 2, 2), body));
+  EXPECT_TRUE(q->isFree(Vec3(4, -2, 2), body));  // where it is now, but gone when the vehicle arrives
+  EXPECT_FALSE(q->isSegmentFree(Vec3(0, 0, 2), Vec3(4, 3, 2), body));
+  EXPECT_TRUE(q->isFree(Vec3(4, 2, 6), body));  // above it
+  EXPECT_TRUE(q->isFree(Vec3(9, 6, 2), body));  // ~10.8 s away: beyond the horizon
+  EXPECT_LT(q->clearance(Vec3(4, 2, 2), body), 0.0);
+  EXPECT_TRUE(q->nearestObstacle(Vec3(4, 3.5, 2)).has_value());
+  // No movers: the snapshot itself.
+  EXPECT_EQ(predictMovers(base, {}, Vec3::Zero(), 0.0, c), base);
+}
+
+TEST(MotionTracker, EvadesAMoverClosingInOnAHoveringVehicle) {
+  const MotionConfig c = config();
+  const RobotBody body = RobotBody::sphere(0.3);
+  const Vec3 p(0, 0, 2);
+  // From behind along +x at 1.5 m/s: contact in about 1.5 s.
+  const std::vector<MovingObstacle> threat{mover(Vec3(-3, 0, 2), Vec3(1.5, 0, 0))};
+  const EvasionDecision d = chooseEvasion(p, Vec3::Zero(), threat, 0.0, body, nullptr, c);
+  ASSERT_TRUE(d.evade);
+  EXPECT_LT(d.predicted_gap_m, 0.0);
+  EXPECT_NEAR(d.direction.norm(), 1.0, 1e-9);
+  EXPECT_NEAR(d.direction.x(), 0.0, 1e-9);  // out of its line of motion, not ahead of it
+  // A wall at y > 0.5: the escape must not go there.
+  const HalfPlaneQuery wall(0.5);
+  const EvasionDecision w = chooseEvasion(p, Vec3::Zero(), threat, 0.0, body, &wall, c);
+  ASSERT_TRUE(w.evade);
+  EXPECT_LE(w.direction.y(), 1e-9);
+  // Moving away, or passing wide: nothing to do.
+  EXPECT_FALSE(
+      chooseEvasion(p, Vec3::Zero(), {mover(Vec3(-3, 0, 2), Vec3(-1, 0, 0))}, 0.0, body, nullptr, c).evade);
+  EXPECT_FALSE(
+      chooseEvasion(p, Vec3::Zero(), {mover(Vec3(-3, 3, 2), Vec3(1.5, 0, 0))}, 0.0, body, nullptr, c).evade);
+}
+
+TEST(MotionTracker, RejectsBadConfig) {
+  MotionConfig c = config();
+  c.voxel_m = 0.0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = config();
+  c.min_speed_mps = 10.0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = config();
+  c.time_window_s = std::nan("");
+  EXPECT_THROW(MotionTracker{c}, std::invalid_argument);
+}
