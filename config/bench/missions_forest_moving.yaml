@@ -7,5 +7,6 @@ name: missions_forest_moving
 kind: mission
 missions: [../missions/forest_moving.yaml]
 seeds: {first: 0, count: 20}
-speed: 1          # the paper's real time: replan latency is measured against a moving world
+speed: 2          # 2x real time: planner time costs 2x simulated time, so this is pessimistic;
+                  # speed 1 is the paper's setting (twice the wall time)
 timeout_s: 600    # per flight, wall (the mission's own mission_s is 300 simulated s)
