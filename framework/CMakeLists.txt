@@ -46,6 +46,8 @@ add_executable(mavplan cli/main.cpp cli/cmd_plugins.cpp cli/cmd_bench.cpp cli/cm
 # `mavplan bench` (kind: planning); see framework/cli/cmd_bench.hpp.
 target_sources(mavplan PRIVATE cli/cmd_bench_spec.cpp cli/cmd_bench_run.cpp cli/cmd_bench_pool.cpp
   cli/cmd_bench_output.cpp cli/cmd_bench_summary.cpp cli/cmd_bench_ompl_log.cpp cli/cmd_bench_plot_planning.cpp)
+# The one process pool of every bench kind (cli/cmd_bench_pool.hpp), and kind: planning over it.
+target_sources(mavplan PRIVATE cli/cmd_bench_planning_pool.cpp)
 # SVG plots (box/strip, curves, histogram) for every bench kind: cli/cmd_bench_plots.hpp.
 add_library(mavplan_bench_plots STATIC cli/cmd_bench_plots.cpp)
 target_link_libraries(mavplan_bench_plots PUBLIC mavplan_framework)
@@ -66,12 +68,14 @@ mavplan_install_library(mavplan_executive)  # the installed CLI needs it (idempo
 # standalone program. See docs/bench/mapping/README.md.
 add_library(mavplan_bench_mapping STATIC cli/bench_mapping.cpp)
 target_link_libraries(mavplan_bench_mapping PUBLIC mavplan_world_io mavplan_perception)
+target_link_libraries(mavplan_bench_mapping PRIVATE nlohmann_json::nlohmann_json)  # unit records
+target_sources(mavplan PRIVATE cli/cmd_bench_mapping.cpp)  # kind: mapping on the bench pool
 add_executable(mavplan_map_bench bench/map_bench_main.cpp)
 target_link_libraries(mavplan_map_bench PRIVATE mavplan_bench_mapping)
 # `mavplan bench` dispatches `kind: mapping` files to it (framework/cli/cmd_bench.cpp).
 target_link_libraries(mavplan PRIVATE mavplan_bench_mapping)
 target_compile_definitions(mavplan PRIVATE MAVPLAN_HAVE_MAPPING_BENCH)
 # `mavplan bench` kind: mission (flights as child `mavplan fly` processes; cli/cmd_bench_mission.hpp).
-target_sources(mavplan PRIVATE cli/cmd_bench_mission.cpp)
+target_sources(mavplan PRIVATE cli/cmd_bench_mission.cpp cli/cmd_bench_mission_output.cpp)
 target_compile_definitions(mavplan PRIVATE MAVPLAN_HAVE_MISSION_BENCH)
 target_compile_definitions(mavplan_map_bench PRIVATE MAVPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,14 @@ include(GoogleTest)
 set(MAVPLAN_TEST_DATA_DIR ${PROJECT_BINARY_DIR}/test_data)
 file(MAKE_DIRECTORY ${MAVPLAN_TEST_DATA_DIR})
 
+# Per-test limit. Sanitized Debug builds run the heaviest tests 5-20x slower (the 2-million-point
+# cloud, random-world A*, path smoothing: 200-300 s under ASan on 2 shared cores).
+if(MAVPLAN_SANITIZE STREQUAL "")
+  set(MAVPLAN_TEST_TIMEOUT_S 300)
+else()
+  set(MAVPLAN_TEST_TIMEOUT_S 1200)
+endif()
+
 function(mavplan_test name)
   add_executable(${name} ${ARGN})
   # OctoMap: tests build trees and read .bt files directly (analytic_world.hpp).
@@ -15,7 +23,7 @@ function(mavplan_test name)
     MAVPLAN_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins"
     MAVPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # PRE_TEST: discover when ctest runs, so sanitizer options set for ctest apply to discovery too.
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${MAVPLAN_TEST_TIMEOUT_S})
 endfunction()
 
 add_subdirectory(plugins)
@@ -40,6 +48,8 @@ add_dependencies(test_bench mavplan test_abort_planner mavplan_ompl_planners mav
 mavplan_test(test_bench_mission test_bench_mission.cpp)
 add_dependencies(test_bench_mission mavplan mavplan_drone_sim mavplan_map_rtree mavplan_map_ringbuffer
   mavplan_map_octomap mavplan_ompl_planners)
+mavplan_test(test_bench_mapping test_bench_mapping.cpp)
+add_dependencies(test_bench_mapping mavplan mavplan_map_rtree mavplan_map_ringbuffer)
 mavplan_test(test_world_generator test_world_generator.cpp)
 add_dependencies(test_world_generator mavplan)  # runs the CLI too
 mavplan_test(test_ellipsoid_sampler test_ellipsoid_sampler.cpp)

@@ -5,6 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -159,4 +167,158 @@ TEST(BenchMission, BadNamesAreRejectedBeforeAnyFlight) {
   const CliRun flag = runCli("bench " + benchFile("bench_mission_flag", "") + " --runs 3 --out " + out);
   EXPECT_EQ(flag.status, 2) << flag.all();
   EXPECT_FALSE(fs::exists(out));
+}
+
+namespace {
+
+std::vector<std::vector<std::string>> csvRows(const std::string& path) {  // header first
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) rows.push_back(split(line));
+  return rows;
+}
+
+std::string csvBody(const std::string& path) {  // the rows, without the header
+  const std::string all = readAll(path);
+  return all.substr(all.find('\n') + 1);
+}
+
+}  // namespace
+
+// Flights run against the wall clock, so only what does not depend on timing is compared with
+// the unsharded sweep: each flight's identity (index, mission, planner, map, seed) and, on this
+// robust 6 m line, its outcome (success, reached_goal, collisions, exit_status). The merged CSV
+// must hold exactly the shards' rows (byte for byte), and its summary is made from those rows.
+TEST(BenchMission, ShardsMergedEqualTheUnshardedSweep) {
+  const std::string bench =
+      writeTestFile("bench_mission_merge.yaml", (tinyMission(),
+                                                 "name: bench_mission_merge\nkind: mission\n"
+                                                 "missions: [mission_bench_line.yaml]\n"
+                                                 "seeds: [0, 1, 2]\nspeed: 20\ntimeout_s: 120\n"));
+  const std::string full = kData + "/bench_mission_m_full", s1 = kData + "/bench_mission_m_s1",
+                    s2 = kData + "/bench_mission_m_s2", merged = kData + "/bench_mission_m_merged";
+  for (const auto& d : {full, s1, s2, merged}) fs::remove_all(d);
+  const CliRun f = runCli("bench " + bench + " --out " + full);
+  ASSERT_EQ(f.status, 0) << f.all();
+  const CliRun a = runCli("bench " + bench + " --out " + s1 + " --shard 1/2");
+  ASSERT_EQ(a.status, 0) << a.all();
+  const CliRun b = runCli("bench " + bench + " --out " + s2 + " --shard 2/2");
+  ASSERT_EQ(b.status, 0) << b.all();
+  EXPECT_NE(readAll(s1 + "/summary.md").find("incomplete"), std::string::npos);
+  const CliRun m = runCli("bench merge " + s1 + " " + s2 + " --out " + merged);
+  ASSERT_EQ(m.status, 0) << m.all();
+  EXPECT_NE(m.out.find("merged 3 of 3 flights"), std::string::npos) << m.all();
+
+  const auto x = csvRows(full + "/results.csv"), y = csvRows(merged + "/results.csv");
+  ASSERT_EQ(x.size(), 4u);  // header + 3 flights
+  ASSERT_EQ(y.size(), x.size());
+  ASSERT_EQ(x[0], y[0]);
+  auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(x[0].begin(), x[0].end(), name) - x[0].begin());
+  };
+  for (std::size_t i = 1; i < x.size(); ++i)
+    for (const char* c : {"index", "mission", "planner", "map", "seed", "success", "reached_goal",
+                          "collisions", "exit_status"})
+      EXPECT_EQ(x[i][col(c)], y[i][col(c)]) << "row " << i << " column " << c;
+
+  // Merged rows are the shards' rows: shard 1/2 flew indices 0 and 2, shard 2/2 index 1.
+  const auto r1 = csvRows(s1 + "/results.csv"), r2 = csvRows(s2 + "/results.csv");
+  ASSERT_EQ(r1.size(), 3u);
+  ASSERT_EQ(r2.size(), 2u);
+  EXPECT_EQ(y[1], r1[1]);
+  EXPECT_EQ(y[2], r2[1]);
+  EXPECT_EQ(y[3], r1[2]);
+
+  // The summary's group row (flights, successes) matches the unsharded one; nothing missing.
+  const std::string sx = readAll(full + "/summary.md"), sy = readAll(merged + "/summary.md");
+  int ok = 0;
+  for (std::size_t i = 1; i < y.size(); ++i) ok += y[i][col("success")] == "1";
+  const std::string group = "| tiny_line | rrtconnect | mavplan::RTreeMap | 3 | " + std::to_string(ok) + "/3";
+  EXPECT_NE(sx.find(group), std::string::npos) << sx;
+  EXPECT_NE(sy.find(group), std::string::npos) << sy;
+  EXPECT_EQ(sy.find("incomplete"), std::string::npos) << sy;
+  EXPECT_NE(sy.find("Flights: 3 of 3"), std::string::npos) << sy;
+  for (int i = 0; i < 3; ++i)  // every flight's own outputs are gathered too
+    EXPECT_TRUE(fs::exists(merged + "/runs/" + std::to_string(i) + "/summary.json")) << i;
+  EXPECT_TRUE(fs::exists(merged + "/plots/path_cost.svg"));
+
+  // Merging a merged directory into itself changes no row.
+  const std::string before = csvBody(merged + "/results.csv");
+  ASSERT_EQ(runCli("bench merge " + merged + " --out " + merged).status, 0);
+  EXPECT_EQ(csvBody(merged + "/results.csv"), before);
+  EXPECT_TRUE(fs::exists(merged + "/runs/1/summary.json"));
+}
+
+TEST(BenchMission, MergeRejectsShardsOfAnotherSweepOrKind) {
+  const std::string other =
+      writeTestFile("bench_mission_other.yaml", (tinyMission(),
+                                                 "name: bench_mission_other\nkind: mission\n"
+                                                 "missions: [mission_bench_line.yaml]\n"
+                                                 "seeds: [0, 1, 7]\nspeed: 20\ntimeout_s: 120\n"));
+  const std::string a = kData + "/bench_mission_x1", b = kData + "/bench_mission_x2";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  ASSERT_EQ(runCli("bench " + benchFile("bench_mission_x", "") + " --out " + a + " --shard 2/2").status, 0);
+  ASSERT_EQ(runCli("bench " + other + " --out " + b + " --shard 3/3").status, 0);
+  const CliRun m = runCli("bench merge " + a + " " + b + " --out " + kData + "/bench_mission_x_merged");
+  EXPECT_EQ(m.status, 2) << m.all();
+  EXPECT_NE(m.all().find("not a shard of the same mission sweep"), std::string::npos) << m.all();
+
+  // A planning manifest beside a mission one: refused, naming both kinds.
+  fs::create_directories(kData + "/bench_mission_x_planning");
+  std::ofstream(kData + "/bench_mission_x_planning/manifest.json") << "{\"bench_name\": \"p\"}\n";
+  const CliRun k = runCli("bench merge " + a + " " + kData + "/bench_mission_x_planning --out " + kData +
+                          "/bench_mission_x_merged");
+  EXPECT_EQ(k.status, 2) << k.all();
+  EXPECT_NE(k.all().find("kind: planning"), std::string::npos) << k.all();
+}
+
+// Ctrl-C through the shared pool: no new flight starts, the running one is killed and dropped
+// (its directory removed), and the outputs hold exactly the finished flights.
+TEST(BenchMission, InterruptKeepsEveryFinishedFlight) {
+  const std::string bench =
+      writeTestFile("bench_mission_sigint.yaml", (tinyMission(),
+                                                  "name: bench_mission_sigint\nkind: mission\n"
+                                                  "missions: [mission_bench_line.yaml]\n"
+                                                  "seeds: {first: 0, count: 50}\nspeed: 20\n"));
+  const std::string out = kData + "/bench_mission_sigint", log = kData + "/bench_mission_sigint.txt";
+  fs::remove_all(out);
+  const std::string exe = std::string(MAVPLAN_BINARY_DIR) + "/bin/mavplan";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    execl(exe.c_str(), exe.c_str(), "bench", bench.c_str(), "--out", out.c_str(), nullptr);
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  bool first = false;
+  while (!first && std::chrono::steady_clock::now() < deadline) {
+    int early = 0;
+    ASSERT_EQ(waitpid(pid, &early, WNOHANG), 0) << "bench ended early: " << readAll(log);
+    first = fs::exists(out + "/runs/0/row.json");
+    if (!first) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(first) << readAll(log);
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << readAll(log);
+  EXPECT_EQ(WEXITSTATUS(status), 130) << readAll(log);
+  const auto rows = csvRows(out + "/results.csv");
+  ASSERT_GE(rows.size(), 2u) << readAll(log);  // header + at least the first flight
+  EXPECT_LT(rows.size(), 51u);
+  std::size_t dirs = 0;
+  for (const auto& e : fs::directory_iterator(out + "/runs")) {
+    ++dirs;
+    EXPECT_TRUE(fs::exists(e.path() / "row.json")) << e.path() << ": a cut-short flight must be dropped";
+  }
+  EXPECT_EQ(dirs, rows.size() - 1) << "every finished flight, and only those, is in the CSV";
+  const std::size_t failure = std::find(rows[0].begin(), rows[0].end(), "failure") - rows[0].begin();
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    EXPECT_EQ(rows[i][failure], "") << "an interrupted flight must not be recorded as failed";
+  EXPECT_NE(readAll(out + "/summary.md").find("incomplete"), std::string::npos);
 }

@@ -8,6 +8,8 @@
 #include <mavplan/plugin_loader.hpp>
 #include <mavplan/svg.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -43,6 +45,7 @@ struct MappingSpec {
   int runs = 5;
   int queries = 10000;
   int query_batch = 32;
+  double timeout_s = 600.0;     // wall time of one unit's process (mavplan bench)
   double query_radius_m = 0.3;  // isFree / isSegmentFree sphere
   double segment_length_m = 1.0;
   std::string real_scan_file;
@@ -55,13 +58,14 @@ struct MappingSpec {
 MappingSpec readSpec(const std::string& path) {
   const ConfigNode root = ConfigNode::loadFile(path);
   root.allowOnly({"kind", "runs", "queries", "query_batch", "query_radius_m", "segment_length_m", "scans",
-                  "perception", "backends", "description"});
+                  "perception", "backends", "description", "timeout_s"});
   if (root.required("kind").asString() != "mapping")
     throw ConfigError(root.required("kind").where() + ": this runner handles `kind: mapping` only");
   MappingSpec s;
   s.runs = static_cast<int>(root.required("runs").asInt(1, 1000));
   s.queries = static_cast<int>(root.required("queries").asInt(1, 100000000));
   s.query_batch = static_cast<int>(root.getInt("query_batch", 32, 1, 4096));
+  s.timeout_s = root.getDouble("timeout_s", 600.0, 1.0, 1e6);
   s.query_radius_m = root.getDouble("query_radius_m", 0.3, 0.0, 100.0);
   s.segment_length_m = root.getDouble("segment_length_m", 1.0, 0.0, 100.0);
   const ConfigNode scans = root.required("scans");
@@ -319,162 +323,342 @@ std::vector<double> timeQueries(int queries, int batch, F&& f) {
   return samples;
 }
 
+std::vector<std::string> sourcesOf(const MappingSpec& spec) {
+  std::vector<std::string> out;
+  if (!spec.real_scan_file.empty()) out.push_back("real");
+  if (spec.vlp_scans > 0) out.push_back("vlp16");
+  return out;
+}
+
+std::vector<MappingUnit> unitsOf(const MappingSpec& spec) {
+  const std::vector<std::string> sources = sourcesOf(spec);
+  std::vector<MappingUnit> units;
+  for (int run = 0; run < spec.runs; ++run)
+    for (const std::string& source : sources) units.push_back({units.size(), run, source});
+  return units;
+}
+
+// Backends resolved against the catalog (unknown type or bad params: ConfigError).
+struct Backends {
+  PluginCatalog catalog{PluginCatalog::searchPath()};
+  std::vector<ParamValues> params;
+  explicit Backends(const MappingSpec& spec) {
+    for (const BackendSpec& b : spec.backends)
+      params.push_back(readPluginParams(b.params, catalog.find(PluginKind::Map, b.type).cls->params));
+  }
+};
+
+MappingUnitRecord runUnit(const MappingSpec& spec, const Backends& backends, const MappingUnit& unit,
+                          const std::vector<SensorScan>& scans) {
+  MappingUnitRecord rec;
+  rec.index = unit.index;
+  rec.run = unit.run;
+  rec.source = unit.source;
+  rec.scans = scans.size();
+  std::vector<std::shared_ptr<ObstacleMap>> maps;
+  for (std::size_t b = 0; b < spec.backends.size(); ++b)
+    maps.push_back(
+        makeMap(backends.catalog.find(PluginKind::Map, spec.backends[b].type), backends.params[b]));
+  // One pipeline per backend, so each backend's per-scan time is its own crop + downsample
+  // plus its own insert (noise from other processes is not shared between backends).
+  std::vector<perception::CloudPipeline> pipelines;
+  for (std::size_t b = 0; b < maps.size(); ++b) pipelines.emplace_back(spec.pipeline);
+  std::vector<Samples> samples(maps.size());
+  std::size_t processed_points = 0;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    // Rotate the order so no backend always runs first (cache warmth, turbo).
+    for (std::size_t k = 0; k < maps.size(); ++k) {
+      const std::size_t b = (i + k) % maps.size();
+      const auto t0 = Clock::now();
+      PointCloud cloud;
+      if (spec.backends[b].raw_input) {
+        const Eigen::Isometry3f to_world =
+            (Eigen::Translation3d(scans[i].pose.position) * scans[i].pose.orientation).cast<float>();
+        cloud.points.reserve(scans[i].cloud.points.size());
+        for (const auto& p : scans[i].cloud.points)
+          if (p.allFinite()) cloud.points.push_back(to_world * p);
+      } else {
+        cloud = pipelines[b].process(scans[i].cloud, scans[i].pose).cloud;
+        if (b == 0) processed_points += cloud.points.size();
+      }
+      const double prep_ms = msSince(t0);
+      const auto t1 = Clock::now();
+      maps[b]->insert(cloud, scans[i].pose);
+      const double insert_ms = msSince(t1);
+      rec.scan_rows.push_back({spec.backends[b].name, static_cast<int>(i), scans[i].cloud.points.size(),
+                               cloud.points.size(), prep_ms, insert_ms});
+      samples[b]["pipeline_ms"].push_back(prep_ms);
+      samples[b]["map_insert_ms"].push_back(insert_ms);
+      samples[b]["insert_total_ms"].push_back(prep_ms + insert_ms);
+    }
+  }
+  // scans.csv order: by scan, then backend in file order (independent of the rotation).
+  std::map<std::string, std::size_t> backend_at;
+  for (std::size_t b = 0; b < spec.backends.size(); ++b) backend_at[spec.backends[b].name] = b;
+  std::stable_sort(rec.scan_rows.begin(), rec.scan_rows.end(), [&](const auto& a, const auto& c) {
+    return a.scan != c.scan ? a.scan < c.scan : backend_at[a.backend] < backend_at[c.backend];
+  });
+  rec.points_per_scan = scans.empty() ? 0 : processed_points / scans.size();
+  // Queries on the final snapshot, within the crop sphere around the last pose; the same
+  // points for every backend, drawn from the unit's own seeded stream (so a unit reproduces
+  // alone, in any process and any shard).
+  std::seed_seq seq{2024u, static_cast<unsigned>(unit.run), static_cast<unsigned>(unit.index)};
+  std::mt19937 rng(seq);
+  const Vec3 centre = scans.back().pose.position;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Vec3> points, dirs;
+  while (static_cast<int>(points.size()) < spec.queries) {
+    const Vec3 v(u(rng), u(rng), u(rng));
+    if (v.norm() > 1.0) continue;
+    points.push_back(centre + spec.pipeline.obs_avoid_distance_m * v);
+    Vec3 d(u(rng), u(rng), u(rng));
+    dirs.push_back(d.normalized() * spec.segment_length_m);
+  }
+  const RobotBody body = RobotBody::sphere(spec.query_radius_m);
+  for (std::size_t b = 0; b < maps.size(); ++b) {
+    const ObstacleQueryPtr q = maps[b]->snapshot();
+    samples[b]["isfree_ns"] = timeQueries(spec.queries, spec.query_batch,
+                                          [&](int i) { return q->isFree(points[i], body) ? 1u : 0u; });
+    samples[b]["segment_ns"] = timeQueries(spec.queries, spec.query_batch, [&](int i) {
+      return q->isSegmentFree(points[i], points[i] + dirs[i], body) ? 1u : 0u;
+    });
+    samples[b]["nearest_ns"] = timeQueries(spec.queries, spec.query_batch, [&](int i) {
+      const auto n = q->nearestObstacle(points[i]);
+      return n ? 1u : 0u;
+    });
+    for (const auto& [metric, values] : samples[b]) {
+      const Summary s = summarize(values);
+      rec.metrics.push_back({spec.backends[b].name, metric, metric.substr(metric.rfind('_') + 1), s.median,
+                             s.p90, s.p99, s.count});
+    }
+  }
+  return rec;
+}
+
+std::vector<SensorScan> scansFor(const MappingSpec& spec, const std::string& source) {
+  return source == "real" ? realScans(spec.real_scan_file, spec.real_poses) : vlp16Scans(spec.vlp_scans);
+}
+
+MappingLayout layoutOf(const MappingSpec& spec) {
+  MappingLayout l;
+  for (const BackendSpec& b : spec.backends) l.backends.push_back(b.name);
+  l.sources = sourcesOf(spec);
+  l.runs = spec.runs;
+  l.timeout_s = spec.timeout_s;
+  return l;
+}
+
 }  // namespace
 
-int runMappingBench(const std::string& bench_yaml, const std::string& out_dir, std::ostream& log) {
+MappingLayout planMappingBench(const std::string& bench_yaml, std::vector<MappingUnit>& units) {
   const MappingSpec spec = readSpec(bench_yaml);
+  const Backends backends(spec);  // every type and its params checked here
+  (void)backends;
+  if (!spec.real_scan_file.empty() && !std::filesystem::exists(spec.real_scan_file))
+    throw ConfigError(bench_yaml + ": scans: real: file not found: " + spec.real_scan_file);
+  if (sourcesOf(spec).empty())
+    throw ConfigError(bench_yaml + ": scans: needs `real` or `vlp16` with count > 0");
+  units = unitsOf(spec);
+  MappingLayout layout = layoutOf(spec);
+  layout.description = ConfigNode::loadFile(bench_yaml).getString("description", "");
+  return layout;
+}
+
+MappingUnitRecord runMappingUnit(const std::string& bench_yaml, std::size_t index) {
+  const MappingSpec spec = readSpec(bench_yaml);
+  const std::vector<MappingUnit> units = unitsOf(spec);
+  if (index >= units.size())
+    throw ConfigError(bench_yaml + ": mapping unit " + std::to_string(index) + " out of range (" +
+                      std::to_string(units.size()) + " units)");
+  const Backends backends(spec);
+  return runUnit(spec, backends, units[index], scansFor(spec, units[index].source));
+}
+
+std::string unitRecordToJson(const MappingUnitRecord& r) {
+  nlohmann::json j = {{"index", r.index},
+                      {"run", r.run},
+                      {"source", r.source},
+                      {"failure", r.failure},
+                      {"scans", r.scans},
+                      {"points_per_scan", r.points_per_scan},
+                      {"metrics", nlohmann::json::array()},
+                      {"scan_rows", nlohmann::json::array()}};
+  for (const auto& m : r.metrics)
+    j["metrics"].push_back({m.backend, m.metric, m.unit, m.median, m.p90, m.p99, m.count});
+  for (const auto& s : r.scan_rows)
+    j["scan_rows"].push_back({s.backend, s.scan, s.points_in, s.points_inserted, s.prep_ms, s.map_insert_ms});
+  return j.dump();
+}
+
+MappingUnitRecord unitRecordFromJson(const std::string& text, const std::string& where) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    MappingUnitRecord r;
+    r.index = j.at("index");
+    r.run = j.at("run");
+    r.source = j.at("source");
+    r.failure = j.at("failure");
+    r.scans = j.at("scans");
+    r.points_per_scan = j.at("points_per_scan");
+    for (const auto& m : j.at("metrics"))
+      r.metrics.push_back({m.at(0), m.at(1), m.at(2), m.at(3), m.at(4), m.at(5), m.at(6)});
+    for (const auto& s : j.at("scan_rows"))
+      r.scan_rows.push_back({s.at(0), s.at(1), s.at(2), s.at(3), s.at(4), s.at(5)});
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(where + ": not a mapping unit record: " + e.what());
+  }
+}
+
+void writeMappingOutputs(const std::string& out_dir, const MappingLayout& layout,
+                         const std::vector<MappingUnitRecord>& records, const std::string& header_md,
+                         std::ostream& log) {
   std::filesystem::create_directories(out_dir);
-  const PluginCatalog catalog(PluginCatalog::searchPath());
-  std::vector<ParamValues> params;
-  for (const BackendSpec& b : spec.backends)
-    params.push_back(readPluginParams(b.params, catalog.find(PluginKind::Map, b.type).cls->params));
-
-  std::map<std::string, std::vector<SensorScan>> scenarios;
-  if (!spec.real_scan_file.empty()) scenarios["real"] = realScans(spec.real_scan_file, spec.real_poses);
-  if (spec.vlp_scans > 0) scenarios["vlp16"] = vlp16Scans(spec.vlp_scans);
-  for (const auto& [name, scans] : scenarios)
-    log << "scenario " << name << ": " << scans.size() << " scans of " << scans.front().cloud.points.size()
-        << " points\n";
-
   std::ofstream csv(out_dir + "/results.csv");
   csv << "run,scenario,backend,metric,unit,median,p90,p99,count\n";
   std::ofstream per_scan(out_dir + "/scans.csv");
   per_scan << "run,scenario,backend,scan,points_in,points_inserted,prep_ms,map_insert_ms\n";
-  // scenario -> backend -> metric -> per-run medians; and all insertion samples for the SVGs.
-  std::map<std::string, std::map<std::string, std::map<std::string, std::vector<double>>>> per_run;
-  std::map<std::string, std::map<std::string, std::vector<double>>> insert_all;  // backend -> scenario
-  std::mt19937 rng(2024);
-
-  for (int run = 0; run < spec.runs; ++run) {
-    for (const auto& [scenario, scans] : scenarios) {
-      std::vector<std::shared_ptr<ObstacleMap>> maps;
-      for (std::size_t b = 0; b < spec.backends.size(); ++b)
-        maps.push_back(makeMap(catalog.find(PluginKind::Map, spec.backends[b].type), params[b]));
-      // One pipeline per backend, so each backend's per-scan time is its own crop + downsample
-      // plus its own insert (noise from other processes is not shared between backends).
-      std::vector<perception::CloudPipeline> pipelines;
-      for (std::size_t b = 0; b < maps.size(); ++b) pipelines.emplace_back(spec.pipeline);
-      std::vector<Samples> samples(maps.size());
-      std::size_t processed_points = 0;
-      for (std::size_t i = 0; i < scans.size(); ++i) {
-        // Rotate the order so no backend always runs first (cache warmth, turbo).
-        for (std::size_t k = 0; k < maps.size(); ++k) {
-          const std::size_t b = (i + k) % maps.size();
-          const auto t0 = Clock::now();
-          PointCloud cloud;
-          if (spec.backends[b].raw_input) {
-            const Eigen::Isometry3f to_world =
-                (Eigen::Translation3d(scans[i].pose.position) * scans[i].pose.orientation).cast<float>();
-            cloud.points.reserve(scans[i].cloud.points.size());
-            for (const auto& p : scans[i].cloud.points)
-              if (p.allFinite()) cloud.points.push_back(to_world * p);
-          } else {
-            cloud = pipelines[b].process(scans[i].cloud, scans[i].pose).cloud;
-            if (b == 0) processed_points += cloud.points.size();
-          }
-          const double prep_ms = msSince(t0);
-          const auto t1 = Clock::now();
-          maps[b]->insert(cloud, scans[i].pose);
-          const double insert_ms = msSince(t1);
-          per_scan << run << ',' << scenario << ',' << spec.backends[b].name << ',' << i << ','
-                   << scans[i].cloud.points.size() << ',' << cloud.points.size() << ',' << prep_ms << ','
-                   << insert_ms << '\n';
-          samples[b]["pipeline_ms"].push_back(prep_ms);
-          samples[b]["map_insert_ms"].push_back(insert_ms);
-          samples[b]["insert_total_ms"].push_back(prep_ms + insert_ms);
-        }
-      }
-      // Queries on the final snapshot, within the crop sphere around the last pose; the same
-      // points for every backend.
-      const Vec3 centre = scans.back().pose.position;
-      std::uniform_real_distribution<double> u(-1.0, 1.0);
-      std::vector<Vec3> points, dirs;
-      while (static_cast<int>(points.size()) < spec.queries) {
-        const Vec3 v(u(rng), u(rng), u(rng));
-        if (v.norm() > 1.0) continue;
-        points.push_back(centre + spec.pipeline.obs_avoid_distance_m * v);
-        Vec3 d(u(rng), u(rng), u(rng));
-        dirs.push_back(d.normalized() * spec.segment_length_m);
-      }
-      const RobotBody body = RobotBody::sphere(spec.query_radius_m);
-      for (std::size_t b = 0; b < maps.size(); ++b) {
-        const ObstacleQueryPtr q = maps[b]->snapshot();
-        samples[b]["isfree_ns"] = timeQueries(spec.queries, spec.query_batch,
-                                              [&](int i) { return q->isFree(points[i], body) ? 1u : 0u; });
-        samples[b]["segment_ns"] = timeQueries(spec.queries, spec.query_batch, [&](int i) {
-          return q->isSegmentFree(points[i], points[i] + dirs[i], body) ? 1u : 0u;
-        });
-        samples[b]["nearest_ns"] = timeQueries(spec.queries, spec.query_batch, [&](int i) {
-          const auto n = q->nearestObstacle(points[i]);
-          return n ? 1u : 0u;
-        });
-        const std::string& name = spec.backends[b].name;
-        for (const auto& [metric, values] : samples[b]) {
-          const Summary s = summarize(values);
-          const std::string unit = metric.substr(metric.rfind('_') + 1);
-          csv << run << ',' << scenario << ',' << name << ',' << metric << ',' << unit << ',' << s.median
-              << ',' << s.p90 << ',' << s.p99 << ',' << s.count << '\n';
-          per_run[scenario][name][metric].push_back(s.median);
-        }
-        auto& all = insert_all[name][scenario];
-        all.insert(all.end(), samples[b]["insert_total_ms"].begin(), samples[b]["insert_total_ms"].end());
-      }
-      log << "run " << run + 1 << "/" << spec.runs << " " << scenario << ": "
-          << processed_points / scans.size() << " points per scan after crop + downsample\n";
+  // source -> backend -> metric -> run -> the run's median; and all insertion samples.
+  std::map<std::string, std::map<std::string, std::map<std::string, std::map<int, double>>>> per_run;
+  std::map<std::string, std::map<std::string, std::vector<double>>> insert_all;  // backend -> source
+  std::vector<const MappingUnitRecord*> failed;
+  for (const MappingUnitRecord& r : records) {
+    if (!r.failure.empty()) {
+      failed.push_back(&r);
+      continue;
+    }
+    for (const auto& s : r.scan_rows) {
+      per_scan << r.run << ',' << r.source << ',' << s.backend << ',' << s.scan << ',' << s.points_in << ','
+               << s.points_inserted << ',' << s.prep_ms << ',' << s.map_insert_ms << '\n';
+      insert_all[s.backend][r.source].push_back(s.prep_ms + s.map_insert_ms);
+    }
+    for (const auto& m : r.metrics) {
+      csv << r.run << ',' << r.source << ',' << m.backend << ',' << m.metric << ',' << m.unit << ','
+          << m.median << ',' << m.p90 << ',' << m.p99 << ',' << m.count << '\n';
+      per_run[r.source][m.backend][m.metric][r.run] = m.median;
     }
   }
+  auto values = [](const std::map<int, double>& by_run) {
+    std::vector<double> v;
+    for (const auto& [run, x] : by_run) v.push_back(x);
+    return v;
+  };
+  auto metricOf = [&](const std::string& source, const std::string& backend, const std::string& metric) {
+    const auto& s = per_run[source][backend];
+    const auto it = s.find(metric);
+    return it == s.end() ? std::vector<double>{} : values(it->second);
+  };
+  auto med = [](const std::vector<double>& v) { return v.empty() ? NAN : median(v); };
 
-  // Summary: medians over runs, and each run's ratios of the first backend (the R-tree map)
-  // against the others, then the median ratio.
+  // Summary: medians over runs, and each run's ratios of the first backend against the others,
+  // then the median ratio (only runs where both were measured).
   std::ofstream sum(out_dir + "/summary.csv");
   sum << "scenario,backend,metric,median_over_runs,min_run,max_run,runs\n";
+  std::ofstream md(out_dir + "/summary.md");
+  md << header_md << "\n";
   log << std::fixed;
-  for (const auto& [scenario, backends] : per_run) {
-    log << "\n== " << scenario << " (median over " << spec.runs << " runs of each run's median)\n";
+  for (const std::string& source : layout.sources) {
+    if (!per_run.count(source)) continue;
+    std::size_t runs = 0;
+    for (const auto& r : records) runs += r.failure.empty() && r.source == source;
+    log << "\n== " << source << " (median over " << runs << " runs of each run's median)\n";
     log << std::left << std::setw(20) << "backend" << std::right << std::setw(14) << "insert+pipe ms"
         << std::setw(12) << "insert ms" << std::setw(12) << "prep ms" << std::setw(12) << "isFree ns"
         << std::setw(12) << "segment ns" << std::setw(12) << "nearest ns" << '\n';
-    for (const BackendSpec& b : spec.backends) {
-      const auto& m = backends.at(b.name);
-      for (const auto& [metric, values] : m) {
-        sum << scenario << ',' << b.name << ',' << metric << ',' << median(values) << ','
-            << *std::min_element(values.begin(), values.end()) << ','
-            << *std::max_element(values.begin(), values.end()) << ',' << values.size() << '\n';
+    md << "## " << source << " scans (median over " << runs << " runs of each run's median)\n\n"
+       << "| backend | insertion incl. crop + downsample, ms | map insert only, ms | prep, ms | isFree, ns | "
+          "isSegmentFree, ns | nearestObstacle, ns |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    for (const std::string& b : layout.backends) {
+      if (!per_run[source].count(b)) continue;
+      for (const auto& [metric, by_run] : per_run[source][b]) {
+        const std::vector<double> v = values(by_run);
+        sum << source << ',' << b << ',' << metric << ',' << median(v) << ','
+            << *std::min_element(v.begin(), v.end()) << ',' << *std::max_element(v.begin(), v.end()) << ','
+            << v.size() << '\n';
       }
-      log << std::left << std::setw(20) << b.name << std::right << std::setprecision(3) << std::setw(14)
-          << median(m.at("insert_total_ms")) << std::setw(12) << median(m.at("map_insert_ms"))
-          << std::setw(12) << median(m.at("pipeline_ms")) << std::setprecision(0) << std::setw(12)
-          << median(m.at("isfree_ns")) << std::setw(12) << median(m.at("segment_ns")) << std::setw(12)
-          << median(m.at("nearest_ns")) << '\n';
+      const double total = med(metricOf(source, b, "insert_total_ms")),
+                   insert = med(metricOf(source, b, "map_insert_ms")),
+                   prep = med(metricOf(source, b, "pipeline_ms")),
+                   isfree = med(metricOf(source, b, "isfree_ns")),
+                   segment = med(metricOf(source, b, "segment_ns")),
+                   nearest = med(metricOf(source, b, "nearest_ns"));
+      log << std::left << std::setw(20) << b << std::right << std::setprecision(3) << std::setw(14) << total
+          << std::setw(12) << insert << std::setw(12) << prep << std::setprecision(0) << std::setw(12)
+          << isfree << std::setw(12) << segment << std::setw(12) << nearest << '\n';
+      std::ostringstream row;
+      row << std::fixed << "| `" << b << "` | " << std::setprecision(3) << total << " | " << insert << " | "
+          << prep << " | " << std::setprecision(0) << isfree << " | " << segment << " | " << nearest
+          << " |\n";
+      md << row.str();
     }
-    const std::string& first = spec.backends.front().name;
-    for (std::size_t b = 1; b < spec.backends.size(); ++b) {
-      const std::string& other = spec.backends[b].name;
+    const std::string& first = layout.backends.front();
+    std::ostringstream ratios_md;
+    for (std::size_t b = 1; b < layout.backends.size(); ++b) {
+      const std::string& other = layout.backends[b];
       for (const char* metric : {"insert_total_ms", "map_insert_ms"}) {
         std::vector<double> ratios;
-        const auto& x = backends.at(first).at(metric);
-        const auto& y = backends.at(other).at(metric);
-        for (std::size_t r = 0; r < x.size(); ++r) ratios.push_back(y[r] / x[r]);
-        sum << scenario << ',' << other << "/" << first << ',' << metric << "_ratio," << median(ratios) << ','
-            << *std::min_element(ratios.begin(), ratios.end()) << ','
-            << *std::max_element(ratios.begin(), ratios.end()) << ',' << ratios.size() << '\n';
+        const auto& x = per_run[source][first][metric];
+        const auto& y = per_run[source][other][metric];
+        for (const auto& [run, xv] : x)
+          if (y.count(run)) ratios.push_back(y.at(run) / xv);
+        if (ratios.empty()) continue;
+        const double lo = *std::min_element(ratios.begin(), ratios.end()),
+                     hi = *std::max_element(ratios.begin(), ratios.end());
+        sum << source << ',' << other << "/" << first << ',' << metric << "_ratio," << median(ratios) << ','
+            << lo << ',' << hi << ',' << ratios.size() << '\n';
         log << std::setprecision(2) << "  " << other << " / " << first << " " << metric << ": "
-            << median(ratios) << "x (runs: " << *std::min_element(ratios.begin(), ratios.end()) << " .. "
-            << *std::max_element(ratios.begin(), ratios.end()) << ")\n";
+            << median(ratios) << "x (runs: " << lo << " .. " << hi << ")\n";
+        ratios_md << std::fixed << std::setprecision(2) << "| " << other << " / " << first << " | " << metric
+                  << " | " << median(ratios) << "x | " << lo << " .. " << hi << " |\n";
       }
     }
+    if (!ratios_md.str().empty())
+      md << "\nRatios measured side by side within each run (median over runs, range):\n\n"
+            "| backends | metric | ratio | runs range |\n| --- | --- | ---: | --- |\n"
+         << ratios_md.str();
+    md << "\n";
   }
+  if (!failed.empty()) {
+    md << "## Failed units\n\n| index | run | source | reason |\n| ---: | ---: | --- | --- |\n";
+    for (const MappingUnitRecord* r : failed)
+      md << "| " << r->index << " | " << r->run << " | " << r->source << " | " << r->failure << " |\n";
+    md << "\n";
+  }
+  md << "Per-scan times: `scans.csv`; per-run p90 / p99: `results.csv`; histograms: `insert_*.svg`.\n";
   for (const auto& [backend, series] : insert_all)
     histogramSvg(out_dir + "/insert_" + backend + ".svg", backend + ": per-scan insertion time", series);
-  // All backends on one axis, per scenario: the paper's side-by-side comparison.
-  std::map<std::string, std::map<std::string, std::vector<double>>> by_scenario;
+  // All backends on one axis, per source: the paper's side-by-side comparison.
+  std::map<std::string, std::map<std::string, std::vector<double>>> by_source;
   for (const auto& [backend, series] : insert_all)
-    for (const auto& [scenario, values] : series) by_scenario[scenario][backend] = values;
-  for (const auto& [scenario, series] : by_scenario)
-    histogramSvg(out_dir + "/insert_" + scenario + "_all_backends.svg",
-                 scenario + " scans: per-scan insertion time, all backends", series);
+    for (const auto& [source, v] : series) by_source[source][backend] = v;
+  for (const auto& [source, series] : by_source)
+    histogramSvg(out_dir + "/insert_" + source + "_all_backends.svg",
+                 source + " scans: per-scan insertion time, all backends", series);
   log << "\nwrote " << out_dir
-      << "/results.csv, summary.csv, insert_<backend>.svg, insert_<scenario>_all_backends.svg\n";
+      << "/results.csv, scans.csv, summary.csv, summary.md, insert_<backend>.svg, "
+         "insert_<scenario>_all_backends.svg\n";
+}
+
+int runMappingBench(const std::string& bench_yaml, const std::string& out_dir, std::ostream& log) {
+  std::vector<MappingUnit> units;
+  const MappingLayout layout = planMappingBench(bench_yaml, units);
+  const MappingSpec spec = readSpec(bench_yaml);
+  const Backends backends(spec);
+  std::map<std::string, std::vector<SensorScan>> scans;  // generated once per source here
+  for (const std::string& source : layout.sources) {
+    scans[source] = scansFor(spec, source);
+    log << "scenario " << source << ": " << scans[source].size() << " scans of "
+        << scans[source].front().cloud.points.size() << " points\n";
+  }
+  std::vector<MappingUnitRecord> records;
+  for (const MappingUnit& unit : units) {
+    records.push_back(runUnit(spec, backends, unit, scans[unit.source]));
+    log << "run " << unit.run + 1 << "/" << spec.runs << " " << unit.source << ": "
+        << records.back().points_per_scan << " points per scan after crop + downsample\n";
+  }
+  writeMappingOutputs(
+      out_dir, layout, records,
+      "# Mapping benchmark\n\nCommand: `mavplan_map_bench " + bench_yaml + " " + out_dir + "`\n", log);
   return 0;
 }
 

@@ -1,9 +1,10 @@
 // `mavplan bench BENCH.yaml`: comparative runs, dispatched on the file's `kind`:
 //   planning (default)  this file and cmd_bench_*.cpp
-//   mapping             mavplan::bench::runMappingBench (bench_mapping.hpp), compiled in when
-//                       the build defines MAVPLAN_HAVE_MAPPING_BENCH (framework/CMakeLists.txt)
-//   mission             runMissionBench (cmd_bench_mission.hpp, over the executive's
-//                       runMission), when the build defines MAVPLAN_HAVE_MISSION_BENCH
+//   mapping             runMappingSweep (cmd_bench_mapping.hpp, units of bench_mapping.hpp),
+//                       when the build defines MAVPLAN_HAVE_MAPPING_BENCH (framework/CMakeLists.txt)
+//   mission             runMissionBench (cmd_bench_mission.hpp, flights as `mavplan fly`
+//                       children), when the build defines MAVPLAN_HAVE_MISSION_BENCH
+// Every kind runs its work in child processes on the one pool of cmd_bench_pool.hpp.
 // plus `mavplan bench merge DIR... --out DIR` and the hidden per-run `mavplan bench-run`.
 #include "cmd_bench.hpp"
 
@@ -12,6 +13,7 @@
 #include <mavplan/config.hpp>
 
 #include <ompl/util/Console.h>
+#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
@@ -27,7 +29,7 @@
 #include <sstream>
 
 #ifdef MAVPLAN_HAVE_MAPPING_BENCH
-#include "bench_mapping.hpp"
+#include "cmd_bench_mapping.hpp"  // run x scan source units over bench_mapping.hpp
 #endif
 #ifdef MAVPLAN_HAVE_MISSION_BENCH
 #include "cmd_bench_mission.hpp"  // missions x seeds x planners/maps over runMission()
@@ -83,11 +85,12 @@ void parseShard(const std::string& text, int& index, int& count) {
 int runOtherKind(const std::string& kind, const BenchOptions& o, const std::string& command) {
 #ifdef MAVPLAN_HAVE_MAPPING_BENCH
   if (kind == "mapping") {
-    const std::string out = o.out.empty() ? "runs/" + fs::path(o.file).stem().string() : o.out;
-    if (o.jobs != 1 || !o.shard.empty() || o.resume || o.runs > 0 || o.seed_given)
-      throw ConfigError("kind: mapping takes only --out (runs and seeds are in " + o.file + ")");
-    std::cout << command << "\n";
-    return ::mavplan::bench::runMappingBench(o.file, out, std::cout);
+    if (o.resume || o.runs > 0 || o.seed_given)
+      throw ConfigError("kind: mapping takes --out, --jobs and --shard (runs are in " + o.file + ")");
+    MappingSweepOptions mo;
+    mo.jobs = o.jobs;
+    mo.shard = o.shard;
+    return runMappingSweep(o.file, o.out, command, mo);
   }
 #endif
 #ifdef MAVPLAN_HAVE_MISSION_BENCH
@@ -195,6 +198,30 @@ int runPlanning(const BenchOptions& o, const std::string& command) {
 int runMerge(const BenchOptions& o, const std::string& command) {
   if (o.merge_dirs.empty()) throw ConfigError("bench merge: give the shard directories");
   if (o.out.empty()) throw ConfigError("bench merge: --out DIR is required");
+  // The manifests say which kind of sweep each directory holds (planning manifests predate
+  // the `kind` field: none means planning). All must be the same kind.
+  std::string kind;
+  for (const std::string& dir : o.merge_dirs) {
+    const std::string mpath = dir + "/manifest.json";
+    std::string k;
+    try {
+      k = nlohmann::json::parse(readText(mpath)).value("kind", std::string("planning"));
+    } catch (const nlohmann::json::exception& e) {
+      throw ConfigError(mpath + ": not a bench manifest: " + e.what());
+    }
+    if (!kind.empty() && k != kind)
+      throw ConfigError(mpath + ": a kind: " + k + " sweep, but " + o.merge_dirs.front() +
+                        " is kind: " + kind);
+    kind = k;
+  }
+#ifdef MAVPLAN_HAVE_MISSION_BENCH
+  if (kind == "mission") return runMissionMerge(o.merge_dirs, o.out, command);
+#endif
+#ifdef MAVPLAN_HAVE_MAPPING_BENCH
+  if (kind == "mapping") return runMappingMerge(o.merge_dirs, o.out, command);
+#endif
+  if (kind != "planning")
+    throw ConfigError("bench merge: kind '" + kind + "' is not available in this build");
   std::optional<Manifest> merged;
   std::map<std::size_t, RunRecord> records;
   double wall = 0;
@@ -235,6 +262,9 @@ int runMerge(const BenchOptions& o, const std::string& command) {
 // The hidden child: one run, its record written atomically. Exit 0 done, 3 failed (record says why).
 int runOne(const BenchOptions& o) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+#ifdef MAVPLAN_HAVE_MAPPING_BENCH
+  if (benchKind(o.file) == "mapping") return runMappingChild(o.file, o.index, o.result, o.fingerprint);
+#endif
   Overrides ov;
   ov.runs = o.runs;
   if (o.seed_given) ov.seed = o.seed;
@@ -293,16 +323,23 @@ void addBenchCommand(CLI::App& app, Action& action) {
       "Comparative runs from a bench YAML (kind: planning | mapping | mission); see docs/bench/README.md");
   cmd->add_option("bench", o->file, "Bench YAML");
   cmd->add_option("--out", o->out, "Output directory (default runs/<name>)");
-  cmd->add_option("--runs", o->runs, "Override every experiment's runs")->check(CLI::PositiveNumber);
+  cmd->add_option("--runs", o->runs, "Override every experiment's runs (planning only)")
+      ->check(CLI::PositiveNumber);
   auto* seed =
       cmd->add_option("--seed", o->seed, "Bench seed (default: the file's); run seeds derive from it");
-  cmd->add_option("--jobs", o->jobs, "Runs in parallel processes (timing: at most one per core)")
+  cmd->add_option(
+         "--jobs", o->jobs,
+         "Runs (planning), flights (mission) or units (mapping) in parallel processes (timing: --jobs 1 on a "
+         "shared machine, at most one per core)")
       ->check(CLI::Range(1, 256));
-  cmd->add_option("--shard", o->shard, "Run only slice I of N of the run list (I/N, 1-based)");
+  cmd->add_option(
+      "--shard", o->shard,
+      "Run only slice I of N of the run list (I/N, 1-based; any kind); combine with `bench merge`");
   cmd->add_flag(
       "--resume", o->resume,
       "Keep the finished runs already in --out (same bench file, seed, runs, shard) and run the rest");
-  CLI::App* merge = cmd->add_subcommand("merge", "Combine shard output directories into one");
+  CLI::App* merge = cmd->add_subcommand(
+      "merge", "Combine shard output directories (planning, mission or mapping) into one");
   merge->add_option("dirs", o->merge_dirs, "Shard output directories")->required();
   merge->add_option("--out", o->out, "Output directory")->required();
   cmd->callback([o, seed, merge, &action] {

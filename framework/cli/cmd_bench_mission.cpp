@@ -1,14 +1,13 @@
-// `mavplan bench` kind: mission. Every flight is a child `mavplan fly` process (fork + exec of
-// this executable) writing runs/<index>/summary.json: OMPL takes its seed once per process, so a
-// child per flight is what makes `--seed` reproduce a flight, and a crash or hang costs only that
-// flight. The pool follows cmd_bench_pool.cpp's protocol: own process group per child (a
-// terminal's Ctrl-C reaches only this process), wall timeout -> SIGKILL + failed row, SIGINT or
-// SIGTERM -> no new flights, unfinished ones killed and dropped, outputs from the finished ones.
-// A separate pool (not runPool) because runPool is bound to the planning kind's `bench-run`.
+// `mavplan bench` kind: mission. Every flight is a child `mavplan fly` process on the shared
+// process pool (cmd_bench_pool.hpp) writing runs/<index>/summary.json: OMPL takes its seed once
+// per process, so a child per flight is what makes `--seed` reproduce a flight, and a crash or
+// hang costs only that flight. Each finished flight's row is kept as runs/<index>/row.json
+// (cmd_bench_mission_records.hpp): the outputs, shards and `bench merge` are all made from those.
 #include "cmd_bench_mission.hpp"
 
 #include "cmd_bench.hpp"
-#include "cmd_bench_plots.hpp"
+#include "cmd_bench_mission_records.hpp"
+#include "cmd_bench_pool.hpp"
 
 #include <mavplan/config.hpp>
 #include <mavplan/errors.hpp>
@@ -19,26 +18,24 @@
 #include <ompl/util/Console.h>
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
-#include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
-#include <thread>
 
 namespace mavplan::cli {
 
 namespace fs = std::filesystem;
+using mission_bench::FlightRow;
+using mission_bench::MissionManifest;
 
 namespace {
 
@@ -58,19 +55,6 @@ struct Flight {
   std::size_t mission = 0;
   std::uint64_t seed = 0;
   std::string planner, map;  // resolved (never empty)
-};
-
-struct FlightRow {
-  Flight flight;
-  bool reached_goal = false;
-  long long collisions = -1;
-  double min_clearance_m = NAN, flight_time_s = NAN, distance_m = NAN;
-  long long replans = -1;
-  double latency_p50 = NAN, latency_p99 = NAN, latency_max = NAN;
-  double planner_p50 = NAN, planner_p99 = NAN, path_cost = NAN;
-  int exit_status = -1;  // fly's: 0 goal without collision, 1 not; -1 no normal exit
-  std::string failure;   // the flight's reason (fly's `reason`) or why the process failed
-  bool success() const { return reached_goal && collisions == 0 && exit_status == 0; }
 };
 
 std::vector<std::uint64_t> readSeeds(const ConfigNode& n) {
@@ -154,32 +138,6 @@ MissionBench loadMissionBench(const std::string& path, std::vector<Flight>& flig
   return b;
 }
 
-volatile std::sig_atomic_t g_interrupted = 0;
-void onMissionBenchInterrupt(int) { g_interrupted = 1; }
-
-std::string selfExe() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("mavplan") : p.string();
-}
-
-pid_t launch(const std::vector<std::string>& args, const std::string& log_path) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  setpgid(0, 0);  // only async-signal-safe calls until exec
-  const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd >= 0) {
-    dup2(fd, STDOUT_FILENO);
-    dup2(fd, STDERR_FILENO);
-    close(fd);
-  }
-  execv(args[0].c_str(), argv.data());
-  _exit(127);
-}
-
 double num(const nlohmann::json& j, const char* key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
 }
@@ -187,23 +145,19 @@ double num(const nlohmann::json& j, const char* key, const char* sub) {
   return j.contains(key) && j[key].is_object() ? num(j[key], sub) : NAN;
 }
 
-std::string lastLine(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty() && line.find_first_not_of(" \r\t") != std::string::npos) last = line;
-  const auto cr = last.find_last_of('\r');  // progress lines: keep the text after the last \r
-  if (cr != std::string::npos) last = last.substr(cr + 1);
-  return last.size() > 300 ? last.substr(0, 300) + "..." : last;
-}
-
-FlightRow collect(const Flight& f, const std::string& dir, int status, bool timed_out, double timeout_s) {
+// The row of a flight whose process ended: from its summary.json when fly finished (0: goal
+// without collision, 1: not), else why the process failed.
+FlightRow collect(const MissionBench& b, const Flight& f, const std::string& dir,
+                  const bench::ProcessEnd& end, const bench::ProcessTask& task) {
   FlightRow row;
-  row.flight = f;
-  const bool exited = WIFEXITED(status);
-  row.exit_status = exited ? WEXITSTATUS(status) : -1;
+  row.index = f.index;
+  row.mission = b.mission_names[f.mission];
+  row.seed = f.seed;
+  row.planner = f.planner;
+  row.map = f.map;
+  row.exit_status = end.exitCode();
   std::ifstream in(dir + "/summary.json");
-  if (exited && (row.exit_status == 0 || row.exit_status == 1) && in) {
+  if (end.exited() && (row.exit_status == 0 || row.exit_status == 1) && in) {
     try {
       const nlohmann::json j = nlohmann::json::parse(in);
       row.reached_goal = j.value("reached_goal", false);
@@ -234,258 +188,59 @@ FlightRow collect(const Flight& f, const std::string& dir, int status, bool time
       return row;
     }
   }
-  if (timed_out)
-    row.failure = "wall timeout: killed after " + bench::fmt(timeout_s, 0) + " s (timeout_s)";
-  else if (WIFSIGNALED(status))
-    row.failure =
-        "crashed: signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
-  else
-    row.failure = "exited with status " + std::to_string(row.exit_status);
-  const std::string tail = lastLine(dir + "/fly.log");
-  if (!tail.empty() && !timed_out) row.failure += ": " + tail;
+  row.failure = bench::describeFailure(end, task);
   return row;
 }
 
 std::vector<FlightRow> flyAll(const MissionBench& b, const std::vector<Flight>& flights,
                               const std::string& out, int jobs, bool& interrupted) {
-  const std::string exe = selfExe();
-  struct sigaction sa {};
-  sa.sa_handler = onMissionBenchInterrupt;
-  sigemptyset(&sa.sa_mask);
-  struct sigaction old_int {
-  }, old_term{};
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  g_interrupted = 0;
-  struct Active {
-    pid_t pid;
-    Flight flight;
-    std::chrono::steady_clock::time_point started;
-    bool timed_out = false;
-  };
+  const std::string exe = bench::selfExe();
+  auto dirOf = [&](std::size_t i) { return out + "/runs/" + std::to_string(flights[i].index); };
+  std::vector<bench::ProcessTask> tasks;
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    const Flight& f = flights[i];
+    bench::ProcessTask t;
+    t.argv = {exe,
+              "fly",
+              b.missions[f.mission],
+              "--out",
+              dirOf(i),
+              "--seed",
+              std::to_string(f.seed),
+              "--planner",
+              f.planner,
+              "--map",
+              f.map,
+              "--quiet"};
+    if (b.speed) t.argv.insert(t.argv.end(), {"--speed", bench::fmt(*b.speed, 6)});
+    t.log_path = dirOf(i) + "/fly.log";
+    t.timeout_s = b.timeout_s;
+    tasks.push_back(std::move(t));
+  }
   std::vector<FlightRow> rows;
-  std::vector<Active> active;
-  std::size_t next = 0, failed = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto dirOf = [&](const Flight& f) { return out + "/runs/" + std::to_string(f.index); };
-  auto progress = [&] {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double eta = rows.empty() ? 0.0 : elapsed / rows.size() * (flights.size() - rows.size());
-    const FlightRow& r = rows.back();
-    std::cerr << "[" << rows.size() << "/" << flights.size() << "] " << bench::fmt(elapsed, 0)
-              << " s elapsed, ~" << bench::fmt(eta, 0) << " s left"
-              << (failed ? ", " + std::to_string(failed) + " failed" : "") << "  ("
-              << b.mission_names[r.flight.mission] << " " << r.flight.planner << " seed " << r.flight.seed
-              << ": " << (r.success() ? "ok" : r.failure) << ")\n";
+  bench::ProcessPoolHooks hooks;
+  hooks.prepare = [&](std::size_t i) {
+    fs::remove_all(dirOf(i));
+    fs::create_directories(dirOf(i));
   };
-  while (!g_interrupted && (next < flights.size() || !active.empty())) {
-    while (!g_interrupted && next < flights.size() && static_cast<int>(active.size()) < jobs) {
-      const Flight& f = flights[next++];
-      const std::string dir = dirOf(f);
-      fs::remove_all(dir);
-      fs::create_directories(dir);
-      std::vector<std::string> args = {exe,
-                                       "fly",
-                                       b.missions[f.mission],
-                                       "--out",
-                                       dir,
-                                       "--seed",
-                                       std::to_string(f.seed),
-                                       "--planner",
-                                       f.planner,
-                                       "--map",
-                                       f.map,
-                                       "--quiet"};
-      if (b.speed) args.insert(args.end(), {"--speed", bench::fmt(*b.speed, 6)});
-      const pid_t pid = launch(args, dir + "/fly.log");
-      if (pid < 0) throw Error(std::string("fork failed: ") + std::strerror(errno));
-      active.push_back({pid, f, std::chrono::steady_clock::now()});
-    }
-    bool reaped = false;
-    for (auto it = active.begin(); it != active.end();) {
-      int status = 0;
-      const pid_t r = waitpid(it->pid, &status, WNOHANG);
-      if (r == 0) {
-        const double wall =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - it->started).count();
-        if (!it->timed_out && wall > b.timeout_s) {
-          kill(it->pid, SIGKILL);
-          it->timed_out = true;
-        }
-        ++it;
-        continue;
-      }
-      rows.push_back(collect(it->flight, dirOf(it->flight), status, it->timed_out, b.timeout_s));
-      failed += !rows.back().success();
-      progress();
-      it = active.erase(it);
-      reaped = true;
-    }
-    if (!reaped && !active.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  interrupted = g_interrupted != 0;
-  for (auto& a : active) {  // interrupted: cut-short flights are dropped, not failures
-    int status = 0;
-    kill(a.pid, SIGKILL);
-    waitpid(a.pid, &status, 0);
-    fs::remove_all(dirOf(a.flight));
-  }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
+  hooks.finished = [&](std::size_t i, const bench::ProcessEnd& end, std::string& note) {
+    FlightRow row = collect(b, flights[i], dirOf(i), end, tasks[i]);
+    std::ofstream(dirOf(i) + "/row.json") << mission_bench::rowToJson(row) << "\n";
+    note = row.mission + " " + row.planner + " seed " + std::to_string(row.seed) + ": " +
+           (row.success() ? "ok" : row.failure);
+    const bool ok = row.success();
+    rows.push_back(std::move(row));
+    return ok;
+  };
+  // fly writes summary.json last but for its plots: a flight that has one is only finishing.
+  hooks.has_result = [&](std::size_t i) { return fs::exists(dirOf(i) + "/summary.json"); };
+  hooks.discard = [&](std::size_t i) { fs::remove_all(dirOf(i)); };  // cut short: dropped
+  bench::ProcessPoolOptions po;
+  po.jobs = jobs;
+  interrupted = bench::runProcessPool(tasks, hooks, po);
   std::sort(rows.begin(), rows.end(),
-            [](const FlightRow& a, const FlightRow& c) { return a.flight.index < c.flight.index; });
+            [](const FlightRow& a, const FlightRow& c) { return a.index < c.index; });
   return rows;
-}
-
-std::string csvEscape(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-std::string csvNum(double v) {
-  if (!std::isfinite(v)) return "";
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
-std::string csvInt(long long v) { return v < 0 ? "" : std::to_string(v); }
-
-void writeCsv(const std::string& path, const MissionBench& b, const std::vector<FlightRow>& rows) {
-  std::ofstream out(path);
-  out << "index,mission,planner,map,seed,success,reached_goal,collisions,min_clearance_m,flight_time_s,"
-         "distance_m,replans,replan_latency_p50_ms,replan_latency_p99_ms,replan_latency_max_ms,"
-         "planner_time_p50_ms,planner_time_p99_ms,path_cost,exit_status,failure\n";
-  for (const FlightRow& r : rows)
-    out << r.flight.index << "," << csvEscape(b.mission_names[r.flight.mission]) << ","
-        << csvEscape(r.flight.planner) << "," << csvEscape(r.flight.map) << "," << r.flight.seed << ","
-        << r.success() << "," << r.reached_goal << "," << csvInt(r.collisions) << ","
-        << csvNum(r.min_clearance_m) << "," << csvNum(r.flight_time_s) << "," << csvNum(r.distance_m) << ","
-        << csvInt(r.replans) << "," << csvNum(r.latency_p50) << "," << csvNum(r.latency_p99) << ","
-        << csvNum(r.latency_max) << "," << csvNum(r.planner_p50) << "," << csvNum(r.planner_p99) << ","
-        << csvNum(r.path_cost) << "," << r.exit_status << "," << csvEscape(r.failure) << "\n";
-  if (!out) throw Error("cannot write " + path);
-}
-
-void meanStd(const std::vector<double>& v, double& mean, double& sd) {
-  std::vector<double> x;
-  for (double d : v)
-    if (std::isfinite(d)) x.push_back(d);
-  mean = sd = NAN;
-  if (x.empty()) return;
-  double s = 0;
-  for (double d : x) s += d;
-  mean = s / x.size();
-  if (x.size() < 2) return;
-  double ss = 0;
-  for (double d : x) ss += (d - mean) * (d - mean);
-  sd = std::sqrt(ss / (x.size() - 1));
-}
-
-std::string groupKey(const MissionBench& b, const FlightRow& r) {
-  return b.mission_names[r.flight.mission] + " | " + r.flight.planner + " | " + r.flight.map;
-}
-
-void writeSummary(const std::string& path, const MissionBench& b, const std::vector<FlightRow>& rows,
-                  std::size_t planned, const std::string& command, bool interrupted) {
-  std::ofstream out(path);
-  out << "# " << b.name << " (kind: mission)\n\n"
-      << "Command: `" << command << "`  \nMachine: " << bench::hostName() << ", " << bench::cpuDescription()
-      << "  \nFlights: " << rows.size() << " of " << planned
-      << (interrupted || rows.size() < planned ? " (**incomplete**)" : "") << "\n\n"
-      << "Success: goal reached with 0 collisions. Replan latency and planner time: p50 is the median of\n"
-         "the flights' own p50s; p99 is the largest of the flights' own p99s (each flight's percentiles are\n"
-         "over its own replans, so this is the worst flight's tail); flights without replans are left out.\n"
-         "path_cost: mean ± sample std over the flights that reported one.\n\n"
-      << "| mission | planner | map | flights | success | collisions | replans (mean) | replan latency ms "
-         "p50 / "
-         "p99 | planner time ms p50 / p99 | flight time s (mean) | path_cost mean ± std |\n"
-      << "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
-  std::vector<std::string> order;
-  std::map<std::string, std::vector<const FlightRow*>> groups;
-  for (const FlightRow& r : rows) {
-    const std::string k = groupKey(b, r);
-    if (!groups.count(k)) order.push_back(k);
-    groups[k].push_back(&r);
-  }
-  for (const std::string& k : order) {
-    const auto& g = groups[k];
-    std::size_t ok = 0;
-    long long collisions = 0;
-    std::vector<double> lat50, lat99, pt50, pt99, cost, replans, ftime;
-    for (const FlightRow* r : g) {
-      ok += r->success();
-      collisions += std::max(0LL, r->collisions);
-      if (std::isfinite(r->latency_p99)) {
-        lat50.push_back(r->latency_p50);
-        lat99.push_back(r->latency_p99);
-        pt50.push_back(r->planner_p50);
-        pt99.push_back(r->planner_p99);
-      }
-      if (r->replans >= 0) replans.push_back(static_cast<double>(r->replans));
-      cost.push_back(r->path_cost);
-      ftime.push_back(r->flight_time_s);
-    }
-    auto maxOf = [](const std::vector<double>& v) {
-      double m = NAN;
-      for (double d : v)
-        if (std::isfinite(d) && !(d <= m)) m = d;
-      return m;
-    };
-    double cm, cs, rm, rs, fm, fs_;
-    meanStd(cost, cm, cs);
-    meanStd(replans, rm, rs);
-    meanStd(ftime, fm, fs_);
-    const FlightRow& f = *g.front();
-    out << "| " << b.mission_names[f.flight.mission] << " | " << f.flight.planner << " | " << f.flight.map
-        << " | " << g.size() << " | " << ok << "/" << g.size() << " (" << bench::fmt(100.0 * ok / g.size(), 0)
-        << " %) | " << collisions << " | " << bench::fmt(rm, 1) << " | "
-        << bench::fmt(bench::quantile(lat50, 0.5), 1) << " / " << bench::fmt(maxOf(lat99), 1) << " | "
-        << bench::fmt(bench::quantile(pt50, 0.5), 1) << " / " << bench::fmt(maxOf(pt99), 1) << " | "
-        << bench::fmt(fm, 1) << " | " << bench::fmt(cm, 3) << " ± " << bench::fmt(cs, 3) << " |\n";
-  }
-  std::vector<double> all_cost;
-  for (const FlightRow& r : rows) all_cost.push_back(r.path_cost);
-  double am, as;
-  meanStd(all_cost, am, as);
-  out << "\nAll flights: path_cost " << bench::fmt(am, 3) << " ± " << bench::fmt(as, 3)
-      << " (n = " << rows.size() << ").\n";
-  std::vector<const FlightRow*> failed;
-  for (const FlightRow& r : rows)
-    if (!r.success()) failed.push_back(&r);
-  if (!failed.empty()) {
-    out << "\n## Failed flights\n\n| index | mission | planner | map | seed | reason |\n| ---: | --- | --- | "
-           "--- | ---: | --- |\n";
-    for (const FlightRow* r : failed)
-      out << "| " << r->flight.index << " | " << b.mission_names[r->flight.mission] << " | "
-          << r->flight.planner << " | " << r->flight.map << " | " << r->flight.seed << " | " << r->failure
-          << " |\n";
-  }
-  out << "\nPer-flight outputs (summary.json, trajectory.csv, events.csv, flight.svg, fly.log): "
-         "`runs/<index>/`.\n";
-  if (!out) throw Error("cannot write " + path);
-}
-
-void writePlots(const std::string& dir, const MissionBench& b, const std::vector<FlightRow>& rows) {
-  fs::create_directories(dir);
-  std::vector<plots::Series> latency, cost;
-  std::map<std::string, std::size_t> at;
-  for (const FlightRow& r : rows) {
-    const std::string k = b.planners.size() > 1 || b.maps.size() > 1 ? r.flight.planner + " / " + r.flight.map
-                                                                     : b.mission_names[r.flight.mission];
-    if (!at.count(k)) {
-      at[k] = latency.size();
-      latency.push_back({k, {}});
-      cost.push_back({k, {}});
-    }
-    latency[at[k]].values.push_back(r.latency_p99);  // NaN (no replans) is skipped
-    cost[at[k]].values.push_back(r.path_cost);
-  }
-  plots::boxStripPlot(b.name + ": replan latency p99 per flight", "latency (ms)", latency, false)
-      .save(dir + "/replan_latency_p99.svg");
-  plots::boxStripPlot(b.name + ": path_cost per flight", "path_cost (m)", cost, false)
-      .save(dir + "/path_cost.svg");
 }
 
 int parseShard(const std::string& text, int& count) {
@@ -504,6 +259,34 @@ int parseShard(const std::string& text, int& count) {
   return index;
 }
 
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": file not found");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Shards must come from the same bench file and missions: a hash of their text.
+std::string fingerprintOf(const MissionBench& b) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  auto add = [&](const std::string& text) {
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  };
+  add(readText(b.file));
+  for (const std::string& m : b.missions) add("|mission=" + readText(m));
+  std::ostringstream s;
+  s << std::hex << h;
+  return s.str();
+}
+
+std::string utcNow() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buf;
+}
+
 }  // namespace
 
 int runMissionBench(const std::string& bench_file, const std::string& out_dir, const std::string& command,
@@ -519,6 +302,20 @@ int runMissionBench(const std::string& bench_file, const std::string& out_dir, c
   const std::string out = out_dir.empty() ? "runs/" + b.name : out_dir;
   fs::create_directories(out);
   fs::remove_all(out + "/runs");  // flights of an earlier sweep must not mix with these
+  MissionManifest m;
+  m.bench_name = b.name;
+  m.bench_file = b.file;
+  m.fingerprint = fingerprintOf(b);
+  m.command = command;
+  m.host = bench::hostName();
+  m.cpu = bench::cpuDescription();
+  m.started_at = utcNow();
+  m.total_flights = all.size();
+  m.planned = flights.size();
+  m.shard_index = shard_index;
+  m.shard_count = shard_count;
+  m.compares = b.planners.size() > 1 || b.maps.size() > 1;
+  std::ofstream(out + "/manifest.json") << mission_bench::manifestToJson(m) << "\n";
   std::cout << command << "\n";
   const int jobs = std::max(1, options.jobs);
   std::cerr << "mavplan bench: " << flights.size() << " flights"
@@ -529,15 +326,71 @@ int runMissionBench(const std::string& bench_file, const std::string& out_dir, c
     std::cerr << "mavplan bench: warning: --jobs " << jobs << " > " << cores
               << " cores: flights are real-time and timing-sensitive (replan latency, command rate)\n";
   bool interrupted = false;
+  const auto t0 = std::chrono::steady_clock::now();
   const std::vector<FlightRow> rows = flyAll(b, flights, out, jobs, interrupted);
-  writeCsv(out + "/results.csv", b, rows);
-  writeSummary(out + "/summary.md", b, rows, flights.size(), command, interrupted);
-  writePlots(out + "/plots", b, rows);
+  m.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ofstream(out + "/manifest.json") << mission_bench::manifestToJson(m) << "\n";
+  mission_bench::writeMissionOutputs(out, m, rows, interrupted);
   std::size_t ok = 0;
   for (const FlightRow& r : rows) ok += r.success();
   std::cout << "wrote " << out << "/{summary.md,results.csv,plots/,runs/} (" << rows.size() << " flights, "
             << ok << " succeeded" << (interrupted ? ", interrupted" : "") << ")\n";
   return interrupted ? 130 : 0;
+}
+
+int runMissionMerge(const std::vector<std::string>& dirs, const std::string& out,
+                    const std::string& command) {
+  std::optional<MissionManifest> merged;
+  std::map<std::size_t, std::pair<FlightRow, std::string>> rows;  // index -> row, its flight's dir
+  double wall = 0.0;
+  for (const std::string& dir : dirs) {
+    const std::string mpath = dir + "/manifest.json";
+    const MissionManifest m = mission_bench::manifestFromJson(readText(mpath), mpath);
+    if (!merged)
+      merged = m;
+    else if (m.fingerprint != merged->fingerprint || m.total_flights != merged->total_flights)
+      throw ConfigError(mpath +
+                        ": not a shard of the same mission sweep (bench file or missions differ from " +
+                        dirs.front() + ")");
+    merged->started_at = std::min(merged->started_at, m.started_at);
+    wall += m.wall_s;
+    if (!fs::is_directory(dir + "/runs")) continue;
+    for (const auto& entry : fs::directory_iterator(dir + "/runs")) {
+      const std::string rpath = entry.path().string() + "/row.json";
+      if (!fs::exists(rpath)) continue;  // cut short by Ctrl-C or a hard kill: not a finished flight
+      FlightRow r = mission_bench::rowFromJson(readText(rpath), rpath);
+      const auto it = rows.find(r.index);
+      if (it != rows.end()) {
+        const FlightRow& o = it->second.first;
+        if (o.mission != r.mission || o.seed != r.seed || o.planner != r.planner || o.map != r.map)
+          throw ConfigError(rpath + ": flight " + std::to_string(r.index) +
+                            " differs from the same flight in another shard");
+        continue;  // the same flight in two directories: the first one's
+      }
+      rows.emplace(r.index, std::make_pair(std::move(r), entry.path().string()));
+    }
+  }
+  merged->shard_index = merged->shard_count = 1;
+  merged->planned = merged->total_flights;
+  merged->wall_s = wall;
+  merged->command = command;
+  fs::create_directories(out + "/runs");
+  std::vector<FlightRow> list;
+  for (auto& [index, entry] : rows) {
+    const fs::path target = out + "/runs/" + std::to_string(index);
+    std::error_code ec;
+    if (!fs::equivalent(entry.second, target, ec)) {  // merging into one of the inputs: already there
+      fs::remove_all(target);
+      fs::copy(entry.second, target, fs::copy_options::recursive);
+    }
+    list.push_back(entry.first);
+  }
+  std::ofstream(out + "/manifest.json") << mission_bench::manifestToJson(*merged) << "\n";
+  const bool complete = list.size() == merged->total_flights;
+  mission_bench::writeMissionOutputs(out, *merged, list, false);
+  std::cout << "merged " << list.size() << " of " << merged->total_flights << " flights from " << dirs.size()
+            << " directories into " << out << (complete ? "" : " (incomplete)") << "\n";
+  return complete ? 0 : 1;
 }
 
 }  // namespace mavplan::cli

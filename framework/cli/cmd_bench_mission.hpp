@@ -3,6 +3,7 @@
 // `mavplan fly` process; results.csv, summary.md and plots/ from the flights' summary.json.
 // See docs/bench/bench-tool.md ("kind: mission").
 #include <string>
+#include <vector>
 
 namespace mavplan::cli {
 
@@ -16,5 +17,11 @@ struct MissionBenchOptions {
 // or 130 when interrupted (SIGINT/SIGTERM; finished flights are kept in the outputs).
 int runMissionBench(const std::string& bench_file, const std::string& out_dir, const std::string& command,
                     const MissionBenchOptions& options = {});
+
+// `mavplan bench merge DIR... --out OUT` for kind: mission directories (their manifest.json
+// says so): the flights' rows (runs/<index>/row.json) united by index and the flights' own
+// outputs copied into OUT/runs/, after checking the directories are shards of one sweep (same
+// bench file and missions). Returns 0, or 1 when flights of the full list are missing.
+int runMissionMerge(const std::vector<std::string>& dirs, const std::string& out, const std::string& command);
 
 }  // namespace mavplan::cli
