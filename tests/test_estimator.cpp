@@ -167,6 +167,36 @@ TEST(TrajectoryEstimatorConflict, OccupiedWindowEndMovesTheGoalAlongThePath) {
   EXPECT_TRUE(world.isFree(u.request->goal, mavplan::RobotBody::sphere(0.6)));
 }
 
+// A vehicle inside the safety margin (not touching) whose T_online leads out of the margin is
+// not in conflict: the path out must cross the margin. Staying inside it beyond margin_exit_m,
+// or touching with the plain body, still is.
+TEST(TrajectoryEstimatorConflict, LeavingTheMarginIsNotAConflictStayingInItIs) {
+  const Vec3 p(0, 0, 2);  // body 0.3 m, inflated 0.6 m
+  FclWorld beside;
+  beside.addBox(Vec3(0, -0.7, 2), Vec3(0.4, 0.4, 4));  // face 0.5 m away: inside the margin only
+  TrajectoryEstimator leaves({{0, 0, 2}, {30, 0, 2}}, config());
+  EXPECT_FALSE(leaves.update(p, &beside).conflict);
+  EstimatorConfig strict = config();
+  strict.margin_exit_m = 0.0;
+  TrajectoryEstimator old_rule({{0, 0, 2}, {30, 0, 2}}, strict);
+  const auto u = old_rule.update(p, &beside);
+  ASSERT_TRUE(u.conflict);
+  EXPECT_LT(u.conflict_distance_m, 1.0);
+
+  FclWorld wall;  // the same 0.5 m gap, along the whole path
+  wall.addBox(Vec3(5, -0.7, 2), Vec3(12, 0.4, 4));
+  TrajectoryEstimator along_wall({{0, 0, 2}, {30, 0, 2}}, config());
+  const auto w = along_wall.update(p, &wall);
+  ASSERT_TRUE(w.conflict);
+  EXPECT_GE(w.conflict_distance_m, 1.0);
+  EXPECT_LE(w.conflict_distance_m, config().margin_exit_m + 1.0);
+
+  FclWorld touching;  // face 0.2 m away: the plain body touches it
+  touching.addBox(Vec3(0, -0.4, 2), Vec3(0.4, 0.4, 4));
+  TrajectoryEstimator touches({{0, 0, 2}, {30, 0, 2}}, config());
+  EXPECT_TRUE(touches.update(p, &touching).conflict);
+}
+
 TEST(TrajectoryEstimatorInput, BadInputIsRefusedClearly) {
   EstimatorConfig bad = config();
   bad.delta_m = -1;

@@ -156,9 +156,35 @@ TEST(Executive, LosingOdometryMakesItHover) {
   ASSERT_FALSE(result.commands.empty());
   // After the watchdog fired (odometry_timeout + braking), every command is zero.
   for (const CommandSample& s : result.commands)
-    if (s.t_s > 3.0 + c.odometry_timeout_s + 1.5) EXPECT_LT(s.command.velocity_mps.norm(), 1e-9) << s.t_s;
+    if (s.t_s > 3.0 + c.odometry_timeout_s + 1.5) {
+      EXPECT_LT(s.command.velocity_mps.norm(), 1e-9) << s.t_s;
+    }
   // It stopped short of the goal, not far past where odometry was lost.
   EXPECT_LT(drone->position().x(), 8.0);
+}
+
+// The replan latency runs from the conflict's first detection to the T_online in use: a failed
+// first attempt and the hover before the retry count, the single request's latency does not.
+TEST(Executive, ReplanLatencyIncludesFailedAttemptsAndTheirRetryWait) {
+  auto world = wallAt(6.0);
+  auto drone = std::make_shared<FakeDrone>(kSpeed, Vec3(0, 0, 0), world);
+  auto map = std::make_shared<FakeMap>(world);
+  ExecutiveConfig c = config();
+  c.retry_delay_s = 2.0;  // clock seconds: 250 ms of wall time at kSpeed
+  c.backoff_after_failures = 0;
+  int calls = 0;
+  Executive exec(drone, map, {{0, 0, 2}, {14, 0, 2}}, c, [&](const ReplanRequest& r, const auto&) {
+    if (++calls == 1) return ReplanOutcome{};  // unsolved
+    return detour(r);
+  });
+  const ExecutiveResult result = exec.run();
+  EXPECT_EQ(result.final_state, ExecState::Done) << result.reason;
+  ASSERT_GE(result.replans.size(), 2u);
+  EXPECT_FALSE(result.replans[0].solved);
+  const ReplanRecord& solved = result.replans[1];
+  ASSERT_TRUE(solved.solved);
+  EXPECT_GE(solved.latency_ms, 1e3 * c.retry_delay_s / kSpeed);
+  EXPECT_LT(solved.request_latency_ms, solved.latency_ms);
 }
 
 TEST(Executive, APlannerThatAlwaysFailsMakesItHoverNotCrash) {

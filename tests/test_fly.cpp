@@ -8,6 +8,7 @@
 #include <mavplan/errors.hpp>
 #include <mavplan/executive/mission.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 namespace {
 
@@ -52,18 +53,29 @@ waypoints: [[0, 0, 2], [24, 0, 2]]
 )" + extra);
 }
 
+// The watchdogs count scaled clock seconds (0.5 s without odometry: hover), so at 6x a sanitized
+// build (several times slower) hovers on stale odometry all mission long; fly those in real time.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+const std::optional<double> kSpeed = 1.0;
+#else
+const std::optional<double> kSpeed;  // the mission's own real_time_factor
+#endif
+
 void flySeeds(const std::string& mission, std::initializer_list<std::uint64_t> seeds, bool expect_replans) {
   const MissionSpec spec = loadMission(mission);
   for (std::uint64_t seed : seeds) {
     MissionOptions options;
     options.seed = seed;
+    options.speed = kSpeed;
     const MissionResult r = runMission(spec, options);
     if (!r.reached_goal || r.collisions > 0)  // what happened, for the log
       for (const auto& e : r.run.events)
         std::cerr << "  " << e.t_s << " " << e.type << " " << e.detail << "\n";
     EXPECT_TRUE(r.reached_goal) << "seed " << seed << ": " << r.final_state << " " << r.reason;
     EXPECT_EQ(r.collisions, 0u) << "seed " << seed;
-    if (expect_replans) EXPECT_GE(r.replans, 1u) << "seed " << seed << ": the trunks are on the path";
+    if (expect_replans) {
+      EXPECT_GE(r.replans, 1u) << "seed " << seed << ": the trunks are on the path";
+    }
     EXPECT_GT(r.min_clearance_m, 0.0);
     EXPECT_GT(r.distance_m, 20.0);
     EXPECT_GT(r.run.clouds, 10u);

@@ -78,13 +78,19 @@ int run(const FlyOptions& o, const CLI::App& cmd) {
   std::cout << "result    " << (result.reached_goal ? "goal reached" : "goal NOT reached") << " ("
             << result.final_state << (result.reason.empty() ? "" : ": " + result.reason) << "), "
             << result.collisions << " collisions, min clearance " << result.min_clearance_m << " m\n";
+  for (std::size_t i = 0; i < result.contacts.size() && i < 3; ++i) {
+    const auto& c = result.contacts[i];
+    std::cout << "contact   t " << c.t_s << " s with " << c.obstacle << " at (" << c.position.x() << ", "
+              << c.position.y() << ", " << c.position.z() << ")\n";
+  }
   std::cout << "flight    " << result.flight_time_s << " s, " << result.distance_m << " m, path cost "
             << result.path_cost << ", " << result.command_rate_hz << " commands/s (" << wall_s
             << " s wall)\n";
   std::cout << "replans   " << result.replans << " (" << result.replan_failures << " failed), latency ms p50 "
             << result.replan_latency_ms.p50 << " p99 " << result.replan_latency_ms.p99 << " max "
-            << result.replan_latency_ms.max << "; planner ms p50 " << result.planner_time_ms.p50 << " p99 "
-            << result.planner_time_ms.p99 << "\n";
+            << result.replan_latency_ms.max << " (one request: p99 " << result.request_latency_ms.p99
+            << "); planner ms p50 " << result.planner_time_ms.p50 << " p99 " << result.planner_time_ms.p99
+            << "\n";
   std::cout << "output    " << dir
             << "/ (summary.json, trajectory.csv, commands.csv, events.csv, flight.svg)\n";
   return result.reached_goal && result.collisions == 0 ? 0 : 1;

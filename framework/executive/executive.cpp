@@ -477,7 +477,11 @@ struct Executive::Impl {
     double retry_at = -1e300;
     bool emergency_until_clear = false;
     int consecutive_failures = 0;
-    WallClock::time_point detected_wall{};
+    WallClock::time_point detected_wall{};  // the request in flight was made
+    // The open conflict was first found (kept through failed attempts and their retries; ends
+    // with a T_online in use, or when the conflict is gone without one).
+    WallClock::time_point conflict_since{};
+    bool conflict_open = false;
     std::optional<ReplanRequest> in_flight;
     std::size_t solved_replans = 0;
     std::deque<Vec3> flown;  // recent positions, 0.25 m apart, for the escape direction
@@ -529,7 +533,9 @@ struct Executive::Impl {
       }
       const std::optional<Odometry> odom = currentPose();
       if (result && in_flight && result->first == in_flight->id) {
-        const double latency_ms = 1e3 * wallSeconds(detected_wall, WallClock::now());
+        const WallClock::time_point answered = WallClock::now();
+        const double request_ms = 1e3 * wallSeconds(detected_wall, answered);
+        const double latency_ms = 1e3 * wallSeconds(conflict_open ? conflict_since : detected_wall, answered);
         const double planner_ms = 1e3 * result->second.planner_time_s;
         ReplanRecord record;
         record.id = result->first;
@@ -540,11 +546,13 @@ struct Executive::Impl {
         const Vec3 here = odom ? odom->pose.position : in_flight->start;
         if (result->second.solved && est.applyReplan(result->first, result->second.path, here)) {
           record.latency_ms = latency_ms;
+          record.request_latency_ms = request_ms;
+          conflict_open = false;
           consecutive_failures = 0;
           ++solved_replans;
           event("replan",
                 "id " + std::to_string(result->first) + ", " + std::to_string(result->second.path.size()) +
-                    " points",
+                    " points" + (result->second.solved_by.empty() ? "" : ", by " + result->second.solved_by),
                 latency_ms, planner_ms);
           if (state.load() == ExecState::Replanning) setState(ExecState::Following, "new T_online in use");
         } else {
@@ -655,8 +663,9 @@ struct Executive::Impl {
 
       // 3. The estimator: window, pops, conflict check (no new request while retry waits).
       const bool may_request = now >= retry_at;
-      const EstimatorUpdate update =
-          est.update(p, may_request || est.replanPending() ? snapshot.get() : nullptr);
+      const ObstacleQuery* checked = may_request || est.replanPending() ? snapshot.get() : nullptr;
+      const EstimatorUpdate update = est.update(p, checked);
+      if (checked && !update.conflict && !in_flight) conflict_open = false;
       if (update.done) {
         publishTarget(true);
         finish(ExecState::Done, "goal reached");
@@ -670,6 +679,7 @@ struct Executive::Impl {
       if (update.request) {
         in_flight = update.request;
         detected_wall = WallClock::now();
+        if (!conflict_open) conflict_since = detected_wall, conflict_open = true;
         event("conflict", "obstacle " + std::to_string(update.conflict_distance_m) +
                               " m ahead on T_online; request " + std::to_string(update.request->id));
         {

@@ -23,7 +23,7 @@ const PluginCatalog& catalog() {
 
 void readEstimator(const ConfigNode& n, EstimatorConfig& c) {
   n.allowOnly({"split_distance_m", "replanning_distance_m", "delta_m", "obs_avoid_distance_m",
-               "spline_step_m", "safety_margin_m", "spline_degree"});
+               "spline_step_m", "safety_margin_m", "spline_degree", "margin_exit_m"});
   c.split_distance_m = n.getDouble("split_distance_m", c.split_distance_m, 0.01, 1e4);
   c.replanning_distance_m = n.getDouble("replanning_distance_m", c.replanning_distance_m, 0.1, 1e4);
   c.delta_m = n.getDouble("delta_m", c.delta_m, 0.01, 100);
@@ -31,6 +31,7 @@ void readEstimator(const ConfigNode& n, EstimatorConfig& c) {
   c.spline_step_m = n.getDouble("spline_step_m", c.spline_step_m, 0.01, 100);
   c.safety_margin_m = n.getDouble("safety_margin_m", c.safety_margin_m, 0.0, 100);
   c.spline_degree = static_cast<int>(n.getInt("spline_degree", c.spline_degree, 1, 5));
+  c.margin_exit_m = n.getDouble("margin_exit_m", c.margin_exit_m, 0.0, 100);
   if (c.obs_avoid_distance_m > c.replanning_distance_m)
     n.fail("obs_avoid_distance_m must not exceed replanning_distance_m");
 }
@@ -48,8 +49,8 @@ void readExecutive(const ConfigNode& n, ExecutiveConfig& c, ReplannerConfig& r) 
   n.allowOnly({"odometry_rate_hz", "estimator_rate_hz", "takeoff_altitude_m", "keep_flying_while_replanning",
                "keep_flying_min_distance_m", "fail_safe_distance_m", "escape_speed_mps",
                "evade_time_to_contact_s", "retry_delay_s", "max_consecutive_failures", "planner_time_limit_s",
-               "fallback_planner", "start_escape_m", "backoff_after_failures", "backoff_s",
-               "planning_margin_m", "min_altitude_m", "max_altitude_m"});
+               "fallback_planner", "primary_time_limit_s", "start_escape_m", "backoff_after_failures",
+               "backoff_s", "planning_margin_m", "min_altitude_m", "max_altitude_m"});
   c.odometry_rate_hz = n.getDouble("odometry_rate_hz", c.odometry_rate_hz, 0.1, 1000);
   c.estimator_rate_hz = n.getDouble("estimator_rate_hz", c.estimator_rate_hz, 0.1, 1000);
   if (n.has("takeoff_altitude_m"))
@@ -65,6 +66,7 @@ void readExecutive(const ConfigNode& n, ExecutiveConfig& c, ReplannerConfig& r) 
       static_cast<int>(n.getInt("max_consecutive_failures", c.max_consecutive_failures, 1, 1000000));
   r.time_limit_s = n.getDouble("planner_time_limit_s", r.time_limit_s, 0.001, 1e3);
   r.fallback_planner_id = n.getString("fallback_planner", r.fallback_planner_id);
+  r.primary_time_limit_s = n.getDouble("primary_time_limit_s", r.primary_time_limit_s, 0.0, 1e3);
   c.backoff_after_failures =
       static_cast<int>(n.getInt("backoff_after_failures", c.backoff_after_failures, 0, 1000000));
   c.backoff_s = n.getDouble("backoff_s", c.backoff_s, 0.01, 1e3);
@@ -271,6 +273,7 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
   out.sketch = drone->worldSketch();
   if (auto gt = drone->groundTruth()) {
     out.collisions = gt->collisions;
+    out.contacts = gt->contacts;
     out.min_clearance_m = gt->min_clearance_m;
   }
   out.final_state = toString(out.run.final_state);
@@ -278,16 +281,18 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
   out.reached_goal = out.run.final_state == ExecState::Done;
   out.flight_time_s = out.run.end_s - out.run.takeoff_s;
   out.distance_m = trajectoryLength(out.run.trajectory, out.run.takeoff_s);
-  std::vector<double> latency, planner;
+  std::vector<double> latency, request_latency, planner;
   for (const ReplanRecord& r : out.run.replans) {
     if (r.solved) {
       ++out.replans;
       latency.push_back(r.latency_ms);
+      request_latency.push_back(r.request_latency_ms);
     }
     planner.push_back(r.planner_time_ms);
   }
   out.replan_failures = out.run.planner_failures;
   out.replan_latency_ms = percentiles(latency);
+  out.request_latency_ms = percentiles(request_latency);
   out.planner_time_ms = percentiles(planner);
   Path3 flown;
   for (const auto& s : out.run.trajectory)

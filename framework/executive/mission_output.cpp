@@ -51,10 +51,20 @@ std::string summaryJson(const MissionResult& r) {
                             {"p99", number(r.replan_latency_ms.p99)},
                             {"max", number(r.replan_latency_ms.max)},
                             {"count", r.replan_latency_ms.count}};
+  j["request_latency_ms"] = {{"p50", number(r.request_latency_ms.p50)},
+                             {"p99", number(r.request_latency_ms.p99)},
+                             {"max", number(r.request_latency_ms.max)},
+                             {"count", r.request_latency_ms.count}};
   j["planner_time_ms"] = {{"p50", number(r.planner_time_ms.p50)},
                           {"p99", number(r.planner_time_ms.p99)},
                           {"max", number(r.planner_time_ms.max)},
                           {"count", r.planner_time_ms.count}};
+  j["contacts"] = nlohmann::json::array();
+  for (const GroundTruth::Contact& c : r.contacts)
+    j["contacts"].push_back(
+        {{"t_s", number(c.t_s)},
+         {"obstacle", c.obstacle},
+         {"position_m", {number(c.position.x()), number(c.position.y()), number(c.position.z())}}});
   j["path_cost"] = number(r.path_cost);
   j["command_rate_hz"] = number(r.command_rate_hz);
   j["clouds"] = r.run.clouds;

@@ -9,6 +9,7 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -26,7 +27,7 @@ RobotBody inflated(const RobotBody& body, double margin_m) {
 
 namespace {
 // One planner run start -> goal with `body`; the rest of the request (bounds, target) as given.
-ReplanOutcome planOnce(const PlannerRegistry& registry, const std::string& id, const ReplannerConfig& config,
+ReplanOutcome planOnce(const PlannerRegistry& registry, const std::string& id, double time_limit_s,
                        const ReplanRequest& request, const Vec3& start_p, const Vec3& goal_p,
                        const Aabb& bounds, const RobotBody& body, const ObstacleQueryPtr& snapshot) {
   ReplanOutcome out;
@@ -52,7 +53,7 @@ ReplanOutcome planOnce(const PlannerRegistry& registry, const std::string& id, c
   pdef->setOptimizationObjective(objective);
   configured.planner->setProblemDefinition(pdef);
   configured.planner->setup();
-  auto ptc = ompl::base::timedPlannerTerminationCondition(config.time_limit_s);
+  auto ptc = ompl::base::timedPlannerTerminationCondition(time_limit_s);
   if (instance.termination == Termination::FirstSolution)
     ptc = ompl::base::plannerOrTerminationCondition(ptc,
                                                     ompl::base::exactSolnPlannerTerminationCondition(pdef));
@@ -69,6 +70,7 @@ ReplanOutcome planOnce(const PlannerRegistry& registry, const std::string& id, c
     raw.push_back(toVec3(s));
   out.path = smoothPath(raw, instance.smoothing, *snapshot, body, si).path;
   out.solved = out.path.size() >= 2;
+  if (out.solved) out.solved_by = id;
   return out;
 }
 
@@ -134,14 +136,21 @@ ReplanOutcome replanOnSnapshot(const PlannerRegistry& registry, const ReplannerC
     out.message = "goal is occupied in the map";
     return out;
   }
-  out = planOnce(registry, id, config, request, start, request.goal, bounds, body, snapshot);
-  if (!out.solved && !config.fallback_planner_id.empty() && config.fallback_planner_id != id) {
+  const bool has_fallback = !config.fallback_planner_id.empty() && config.fallback_planner_id != id;
+  const double primary_s = has_fallback && config.primary_time_limit_s > 0.0
+                               ? std::min(config.primary_time_limit_s, config.time_limit_s)
+                               : config.time_limit_s;
+  out = planOnce(registry, id, primary_s, request, start, request.goal, bounds, body, snapshot);
+  if (!out.solved && has_fallback) {
     // A different planner (by default bidirectional RRT-Connect) for the cases the primary
-    // one cannot solve within the limit; its time adds to the planner time.
+    // one cannot solve within its share; its time adds to the planner time.
     const double first_s = out.planner_time_s;
     const std::string first_message = out.message;
-    out = planOnce(registry, config.fallback_planner_id, config, request, start, request.goal, bounds, body,
-                   snapshot);
+    const double fallback_s = config.primary_time_limit_s > 0.0
+                                  ? std::max(config.time_limit_s - first_s, 0.001)
+                                  : config.time_limit_s;
+    out = planOnce(registry, config.fallback_planner_id, fallback_s, request, start, request.goal, bounds,
+                   body, snapshot);
     out.planner_time_s += first_s;
     if (!out.solved) out.message = first_message + "; fallback " + out.message;
   }

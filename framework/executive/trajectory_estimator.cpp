@@ -38,6 +38,8 @@ void EstimatorConfig::validate() const {
                                 std::to_string(spline_degree));
   if (!(std::isfinite(safety_margin_m) && safety_margin_m >= 0.0))
     throw std::invalid_argument("estimator: safety_margin_m must be >= 0");
+  if (!(std::isfinite(margin_exit_m) && margin_exit_m >= 0.0))
+    throw std::invalid_argument("estimator: margin_exit_m must be >= 0");
   if (obs_avoid_distance_m > replanning_distance_m)
     throw std::invalid_argument("estimator: obs_avoid_distance_m (" + std::to_string(obs_avoid_distance_m) +
                                 ") must not exceed replanning_distance_m (" +
@@ -188,6 +190,8 @@ EstimatorUpdate TrajectoryEstimator::update(const Vec3& p_current, const Obstacl
 
   // The avoid zone: T_online from P_current up to obs_avoid_distance_m along the path.
   const RobotBody body = inflated(config_.body, config_.safety_margin_m);
+  // Inside the margin now: the way out is checked with the plain body (see margin_exit_m).
+  bool exiting_margin = config_.margin_exit_m > 0.0 && !snapshot->isFree(p_current, body);
   double along = 0.0;
   Vec3 prev = p_current;
   std::optional<Vec3> conflict;
@@ -195,10 +199,12 @@ EstimatorUpdate TrajectoryEstimator::update(const Vec3& p_current, const Obstacl
     const double seg = (q - prev).norm();
     const double remaining = config_.obs_avoid_distance_m - along;
     const Vec3 end = seg > remaining ? Vec3(prev + (q - prev) * (remaining / seg)) : q;
-    if (!snapshot->isSegmentFree(prev, end, body)) {
+    const bool plain_only = exiting_margin && along < config_.margin_exit_m;
+    if (!snapshot->isSegmentFree(prev, end, plain_only ? config_.body : body)) {
       conflict = end;
       break;
     }
+    if (exiting_margin && snapshot->isFree(end, body)) exiting_margin = false;
     along += seg;
     if (along >= config_.obs_avoid_distance_m) break;
     prev = q;

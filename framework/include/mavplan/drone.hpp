@@ -35,7 +35,13 @@ struct VelocityCommand {
 // What only a simulator knows: collisions of the real body with the real obstacles. A real
 // vehicle has no ground truth (groundTruth() returns nullopt).
 struct GroundTruth {
-  std::size_t collisions = 0;  // contact events: body entering an obstacle, counted once per entry
+  struct Contact {
+    double t_s = 0.0;      // clock time the body entered the obstacle
+    std::string obstacle;  // "ground", "static 12", "moving 1" (the world file's order)
+    Vec3 position = Vec3::Zero();
+  };
+  std::size_t collisions = 0;     // contact events: body entering an obstacle, counted once per entry
+  std::vector<Contact> contacts;  // the first 100 of them
   double min_clearance_m = std::numeric_limits<double>::infinity();  // body surface to any obstacle
   double clearance_m = std::numeric_limits<double>::infinity();      // the same, now
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <string>
 
 namespace mavplan::sim {
 
@@ -22,6 +23,12 @@ void forEachClearance(const World& w, const Vec3& p, double r, double t_s, bool 
 }
 }  // namespace
 
+std::string CollisionMonitor::obstacleName(std::size_t index) const {
+  if (index == 0) return "ground";
+  if (index <= world_.static_obstacles.size()) return "static " + std::to_string(index - 1);
+  return "moving " + std::to_string(index - 1 - world_.static_obstacles.size());
+}
+
 double CollisionMonitor::clearance(const Vec3& position, double t_s, bool include_ground) const {
   double c = std::numeric_limits<double>::infinity();
   forEachClearance(world_, position, radius_m_, t_s, include_ground,
@@ -36,7 +43,10 @@ double CollisionMonitor::update(const Vec3& position, double t_s, bool include_g
     c = std::min(c, d);
     if (d <= 0.0) {
       now[i] = 1;
-      if (!in_contact_[i]) ++truth_.collisions;
+      if (!in_contact_[i]) {
+        ++truth_.collisions;
+        if (truth_.contacts.size() < 100) truth_.contacts.push_back({t_s, obstacleName(i), position});
+      }
     }
   });
   in_contact_.swap(now);

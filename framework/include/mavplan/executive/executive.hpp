@@ -67,6 +67,7 @@ struct ReplanOutcome {
   bool solved = false;
   Path3 path;                   // smoothed, request.start -> request.goal
   double planner_time_s = 0.0;  // wall time inside the planner
+  std::string solved_by;        // the planner id that found `path`
   std::string message;
 };
 using Replanner = std::function<ReplanOutcome(const ReplanRequest&, const ObstacleQueryPtr& snapshot)>;
@@ -81,7 +82,7 @@ struct ExecEvent {
   std::string type;  // state, conflict, replan, replan_failed, watchdog, error, ...
   std::string detail;
   double latency_ms =
-      std::numeric_limits<double>::quiet_NaN();  // conflict found -> new T_online in use (wall)
+      std::numeric_limits<double>::quiet_NaN();  // conflict first found -> new T_online in use (wall)
   double planner_time_ms = std::numeric_limits<double>::quiet_NaN();  // inside the planner (wall)
 };
 
@@ -103,7 +104,10 @@ struct ReplanRecord {
   double t_s = 0.0;
   bool solved = false;
   Path3 path;
+  // Wall time from the conflict's first detection (the first request of a chain of failed or
+  // timed-out attempts, the hover before each retry included) to this T_online in use.
   double latency_ms = std::numeric_limits<double>::quiet_NaN();
+  double request_latency_ms = std::numeric_limits<double>::quiet_NaN();  // this request only
   double planner_time_ms = std::numeric_limits<double>::quiet_NaN();
 };
 

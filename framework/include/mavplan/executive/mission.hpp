@@ -72,12 +72,14 @@ struct MissionResult {
   double speed = 1.0;
   bool reached_goal = false;
   std::size_t collisions = 0;
+  std::vector<GroundTruth::Contact> contacts;  // when and with what (simulators that know)
   double min_clearance_m = std::numeric_limits<double>::quiet_NaN();
   double flight_time_s = 0.0;
   double distance_m = 0.0;
   std::size_t replans = 0;  // solved replans whose T_projected was put in use
   std::size_t replan_failures = 0;
-  Percentiles replan_latency_ms;
+  Percentiles replan_latency_ms;   // conflict first found -> new T_online in use, retries included
+  Percentiles request_latency_ms;  // one request -> its T_online in use (the last attempt only)
   Percentiles planner_time_ms;
   double path_cost = std::numeric_limits<double>::quiet_NaN();  // flown path vs T_target
   double command_rate_hz = 0.0;                                 // measured on the drone's clock

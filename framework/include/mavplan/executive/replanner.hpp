@@ -20,8 +20,12 @@ struct ReplannerConfig {
   double bounds_margin_m = 4.0;  // planning volume: the request's points +- this
   double min_altitude_m = 0.5;   // planning volume floor (keeps replans off the ground)
   double max_altitude_m = 1e9;   // and ceiling
-  // Tried when planner_id fails (empty: none). Same time limit, same body, same volume.
+  // Tried when planner_id fails (empty: none). Same body, same volume.
   std::string fallback_planner_id = "rrtconnect";
+  // With a fallback: planner_id gets this much of time_limit_s and the fallback the rest, so a
+  // query the primary planner is slow on costs little more than this before the fallback takes
+  // over (0: the primary gets all of time_limit_s, the fallback time_limit_s again).
+  double primary_time_limit_s = 0.0;
   // A start inside the inflated body's margin is moved to the nearest point clear of it within
   // this distance (0: off, plan with the plain body instead), and the hop prepended to the path.
   double start_escape_m = 1.0;

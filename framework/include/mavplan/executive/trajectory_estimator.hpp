@@ -26,6 +26,11 @@ struct EstimatorConfig {
   double spline_step_m = 0.5;           // sampling step of T_target along the spline
   RobotBody body = RobotBody::sphere(0.3);
   double safety_margin_m = 0.3;  // added to the body for the conflict check (replans keep it)
+  // A vehicle already inside the margin (it drifted, or a mover's prediction reaches it) can
+  // only leave it by crossing it: T_online's first margin_exit_m from P_current is checked with
+  // the plain body until it first reaches a point clear of the margin. Without this the replan's
+  // own exit hop is a conflict at 0 m, and the vehicle replans forever in place.
+  double margin_exit_m = 1.5;
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };

@@ -25,6 +25,7 @@ class CollisionMonitor {
   const GroundTruth& truth() const { return truth_; }
 
  private:
+  std::string obstacleName(std::size_t index) const;  // in_contact_ index -> GroundTruth::Contact name
   World world_;
   double radius_m_;
   std::vector<char> in_contact_;  // ground, then static, then moving obstacles
