@@ -150,7 +150,9 @@ TEST(MotionTracker, EvadesAMoverClosingInOnAHoveringVehicle) {
   ASSERT_TRUE(d.evade);
   EXPECT_LT(d.predicted_gap_m, 0.0);
   EXPECT_NEAR(d.direction.norm(), 1.0, 1e-9);
-  EXPECT_NEAR(d.direction.x(), 0.0, 1e-9);  // out of its line of motion, not ahead of it
+  // Out of its line of motion, not ahead of it: mostly across (starting from a hover, a little
+  // forward gains room while the vehicle accelerates).
+  EXPECT_GT(std::abs(d.direction.y()), 0.9);
   // A wall at y > 0.5: the escape must not go there.
   const HalfPlaneQuery wall(0.5);
   const EvasionDecision w = chooseEvasion(p, Vec3::Zero(), threat, 0.0, body, &wall, c);

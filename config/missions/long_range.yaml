@@ -23,6 +23,8 @@ executive:
   keep_flying_while_replanning: false   # the paper: zero velocity while a replan is in flight
   fail_safe_distance_m: 0.2           # below safety_margin_m: mapped obstacle this close: stop, back away
   escape_speed_mps: 1.5
-  planner_time_limit_s: 0.5
+  planner_time_limit_s: 0.25
+  primary_time_limit_s: 0.01            # improved RRT* solves in ~0.3 ms (p50); past 10 ms RRT-Connect takes over
 timeouts: {mission_s: 900, odometry_s: 0.5, clouds_s: 1.5, planner_s: 2.0}
 waypoints: [[0, 0, 2], [320, 0, 2]]
+motion: {enabled: true}                 # track, predict and evade the two movers (false: the paper, all static)

@@ -368,12 +368,14 @@ struct Executive::Impl {
         plan_request.reset();
       }
       ReplanOutcome outcome;
+      const WallClock::time_point call_start = WallClock::now();
       try {
         outcome = replanner(job.request, job.snapshot);
       } catch (const std::exception& e) {
         outcome = ReplanOutcome{};
         outcome.message = e.what();
       }
+      outcome.call_time_s = wallSeconds(call_start, WallClock::now());  // planning + smoothing + checks
       {
         std::lock_guard<std::mutex> lock(plan_mutex);
         plan_result = std::make_pair(job.request.id, std::move(outcome));
@@ -552,7 +554,8 @@ struct Executive::Impl {
           ++solved_replans;
           event("replan",
                 "id " + std::to_string(result->first) + ", " + std::to_string(result->second.path.size()) +
-                    " points" + (result->second.solved_by.empty() ? "" : ", by " + result->second.solved_by),
+                    " points" + (result->second.solved_by.empty() ? "" : ", by " + result->second.solved_by) +
+                    ", call " + std::to_string(1e3 * result->second.call_time_s) + " ms",
                 latency_ms, planner_ms);
           if (state.load() == ExecState::Replanning) setState(ExecState::Following, "new T_online in use");
         } else {

@@ -76,13 +76,28 @@ void readExecutive(const ConfigNode& n, ExecutiveConfig& c, ReplannerConfig& r) 
   r.max_altitude_m = n.getDouble("max_altitude_m", r.max_altitude_m, -1e4, 1e9);
 }
 
-// Speeds not given follow the controller's max_speed_mps (read before this block).
-void readMotion(const ConfigNode& n, MotionConfig& c, double max_speed_mps) {
-  n.allowOnly({"enabled", "voxel_m", "min_height_m", "max_range_m", "max_cluster_extent_m",
-               "min_cluster_points", "association_gate_m", "velocity_window_s", "min_track_span_s",
-               "min_speed_mps", "max_speed_mps", "track_timeout_s", "inflation_m", "prediction_horizon_s",
-               "time_window_s", "planning_speed_mps", "evade_horizon_s", "evade_distance_m",
-               "evade_speed_mps"});
+// Speeds (and the evasion's acceleration) not given follow the controller's limits (read before this block).
+void readMotion(const ConfigNode& n, MotionConfig& c, double max_speed_mps, double max_accel_mps2) {
+  n.allowOnly({"enabled",
+               "voxel_m",
+               "min_height_m",
+               "max_range_m",
+               "max_cluster_extent_m",
+               "min_cluster_points",
+               "association_gate_m",
+               "velocity_window_s",
+               "min_track_span_s",
+               "min_speed_mps",
+               "max_speed_mps",
+               "track_timeout_s",
+               "inflation_m",
+               "prediction_horizon_s",
+               "time_window_s",
+               "planning_speed_mps",
+               "evade_horizon_s",
+               "evade_distance_m",
+               "evade_speed_mps",
+               "evade_accel_mps2"});
   c.enabled = n.getBool("enabled", true);  // a motion block means "on" unless it says otherwise
   c.voxel_m = n.getDouble("voxel_m", c.voxel_m, 0.01, 10);
   c.min_height_m = n.getDouble("min_height_m", c.min_height_m, -1e4, 1e4);
@@ -102,6 +117,7 @@ void readMotion(const ConfigNode& n, MotionConfig& c, double max_speed_mps) {
   c.evade_horizon_s = n.getDouble("evade_horizon_s", c.evade_horizon_s, 0.01, 100);
   c.evade_distance_m = n.getDouble("evade_distance_m", c.evade_distance_m, 0.0, 100);
   c.evade_speed_mps = n.getDouble("evade_speed_mps", max_speed_mps, 0.01, 100);
+  c.evade_accel_mps2 = n.getDouble("evade_accel_mps2", max_accel_mps2, 0.01, 100);
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {
@@ -181,7 +197,8 @@ MissionSpec loadMission(const std::string& path) {
   if (auto n = root.optional("controller")) readController(*n, m.executive.controller);
   if (auto n = root.optional("executive")) readExecutive(*n, m.executive, m.replanner);
   if (auto n = root.optional("motion"))
-    readMotion(*n, m.executive.motion, m.executive.controller.max_speed_mps);
+    readMotion(*n, m.executive.motion, m.executive.controller.max_speed_mps,
+               m.executive.controller.max_accel_mps2);
   if (auto n = root.optional("timeouts")) readTimeouts(*n, m.executive);
 
   const ConfigNode wp = root.required("waypoints");

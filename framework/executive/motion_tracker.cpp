@@ -34,6 +34,7 @@ void MotionConfig::validate() const {
   requirePositive(planning_speed_mps, "planning_speed_mps");
   requirePositive(evade_horizon_s, "evade_horizon_s");
   requirePositive(evade_speed_mps, "evade_speed_mps");
+  requirePositive(evade_accel_mps2, "evade_accel_mps2");
   if (!(std::isfinite(min_height_m))) throw std::invalid_argument("motion: min_height_m must be finite");
   if (!(std::isfinite(inflation_m) && inflation_m >= 0.0))
     throw std::invalid_argument("motion: inflation_m must be >= 0");
@@ -342,6 +343,23 @@ double minGap(const Vec3& p, const Vec3& velocity, const MovingObstacle& m, doub
   }
   return best;
 }
+// The same for a vehicle that accelerates at accel_mps2 from `velocity` toward `target_velocity`
+// (horizontal) and then holds it.
+double minGapAccelerating(const Vec3& p, const Vec3& velocity, const Vec3& target_velocity, double accel_mps2,
+                          const MovingObstacle& m, double now_s, double body_r, double horizon_s) {
+  double best = std::numeric_limits<double>::infinity();
+  if (p.z() < m.z_min - body_r || p.z() > m.z_max + body_r) return best;
+  const double dt = 0.05;
+  Vec3 q = p, v = velocity;
+  for (double t = 0.0; t <= horizon_s + 1e-9; t += dt) {
+    best = std::min(best, flatNorm(q - m.centerAt(now_s + t)) - m.radius_m - body_r);
+    Vec3 dv = target_velocity - v;
+    if (dv.norm() > accel_mps2 * dt) dv *= accel_mps2 * dt / dv.norm();
+    q += (v + 0.5 * dv) * dt;
+    v += dv;
+  }
+  return best;
+}
 }  // namespace
 
 EvasionDecision chooseEvasion(const Vec3& p, const Vec3& velocity_mps,
@@ -383,7 +401,9 @@ EvasionDecision chooseEvasion(const Vec3& p, const Vec3& velocity_mps,
       continue;
     double score = std::numeric_limits<double>::infinity();
     for (const MovingObstacle& m : movers)
-      score = std::min(score, minGap(p, dir * config.evade_speed_mps, m, now_s, r, config.evade_horizon_s));
+      score =
+          std::min(score, minGapAccelerating(p, flat(velocity_mps), dir * config.evade_speed_mps,
+                                             config.evade_accel_mps2, m, now_s, r, config.evade_horizon_s));
     const double capped = std::min(score, safe_gap);
     const double perp = std::abs(dir.x() * threat_dir.y() - dir.y() * threat_dir.x());
     const bool better = capped > best_capped + 1e-6 ||

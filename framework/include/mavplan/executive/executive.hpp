@@ -67,6 +67,7 @@ struct ReplanOutcome {
   bool solved = false;
   Path3 path;                   // smoothed, request.start -> request.goal
   double planner_time_s = 0.0;  // wall time inside the planner
+  double call_time_s = 0.0;     // wall time of the whole replanner call (set by the executive)
   std::string solved_by;        // the planner id that found `path`
   std::string message;
 };

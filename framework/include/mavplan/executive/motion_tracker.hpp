@@ -43,7 +43,11 @@ struct MotionConfig {
   double evade_horizon_s = 2.0;       // look-ahead of the evasion check
   double evade_distance_m = 0.5;      // predicted body-to-mover gap that triggers evasion
   double evade_speed_mps = 1.5;       // escape speed
-  void validate() const;              // std::invalid_argument naming the bad field
+  // The vehicle's acceleration when scoring escape directions: it reaches the escape speed from
+  // its current velocity, it is not there at once (a mover as fast as the escape catches a
+  // vehicle that only starts to flee along its line of motion).
+  double evade_accel_mps2 = 2.0;
+  void validate() const;  // std::invalid_argument naming the bad field
 };
 
 struct Cluster {

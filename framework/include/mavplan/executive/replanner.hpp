@@ -18,7 +18,10 @@ struct ReplannerConfig {
   RobotBody body = RobotBody::sphere(0.3);
   double safety_margin_m = 0.3;  // the body is inflated by this for planning
   double bounds_margin_m = 4.0;  // planning volume: the request's points +- this
-  double min_altitude_m = 0.5;   // planning volume floor (keeps replans off the ground)
+  // Planning volume floor. Perception removes the ground from the map, so nothing else keeps
+  // replans off it: 1 m = body (0.3) + safety margin (0.3) + tracking slack (a 0.5 m floor let
+  // a dive to it end 0.3 m up, touching the ground, in one of 20 forest_moving flights).
+  double min_altitude_m = 1.0;
   double max_altitude_m = 1e9;   // and ceiling
   // Tried when planner_id fails (empty: none). Same body, same volume.
   std::string fallback_planner_id = "rrtconnect";
