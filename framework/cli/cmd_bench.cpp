@@ -59,28 +59,6 @@ struct BenchOptions {
   std::string fingerprint;  // the parent's: a bench file edited mid-sweep fails the run
 };
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": file not found");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void parseShard(const std::string& text, int& index, int& count) {
-  const auto slash = text.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no slash");
-    std::size_t a = 0, b = 0;
-    index = std::stoi(text.substr(0, slash), &a);
-    count = std::stoi(text.substr(slash + 1), &b);
-    if (a != slash || b != text.size() - slash - 1) throw std::invalid_argument("trailing text");
-  } catch (const std::exception&) {
-    throw ConfigError("--shard '" + text + "': expected I/N, e.g. 1/4");
-  }
-  if (count < 1 || index < 1 || index > count) throw ConfigError("--shard '" + text + "': need 1 <= I <= N");
-}
-
 // Other kinds: the engineers owning them provide these entry points (see the top comment).
 int runOtherKind(const std::string& kind, const BenchOptions& o, const std::string& command) {
 #ifdef MAVPLAN_HAVE_MAPPING_BENCH
@@ -121,7 +99,7 @@ int runPlanning(const BenchOptions& o, const std::string& command) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const BenchSpec spec = loadBenchSpec(o.file, ov);  // every planner, world and query checked here
   int shard_index = 1, shard_count = 1;
-  if (!o.shard.empty()) parseShard(o.shard, shard_index, shard_count);
+  if (!o.shard.empty()) bench::parseShard(o.shard, shard_index, shard_count);
   const std::vector<RunSpec> all = makeRunList(spec);
   std::vector<RunSpec> runs = shardOf(all, shard_index, shard_count);
 
@@ -129,7 +107,7 @@ int runPlanning(const BenchOptions& o, const std::string& command) {
   fs::create_directories(out);
   std::vector<RunRecord> kept;  // --resume: finished runs of the same sweep in `out`
   if (o.resume && fs::exists(out + "/manifest.json")) {
-    const Manifest old = manifestFromJson(readText(out + "/manifest.json"), out + "/manifest.json");
+    const Manifest old = manifestFromJson(bench::readText(out + "/manifest.json"), out + "/manifest.json");
     if (old.fingerprint != spec.fingerprint || old.shard_index != shard_index ||
         old.shard_count != shard_count)
       throw ConfigError(
@@ -205,7 +183,7 @@ int runMerge(const BenchOptions& o, const std::string& command) {
     const std::string mpath = dir + "/manifest.json";
     std::string k;
     try {
-      k = nlohmann::json::parse(readText(mpath)).value("kind", std::string("planning"));
+      k = nlohmann::json::parse(bench::readText(mpath)).value("kind", std::string("planning"));
     } catch (const nlohmann::json::exception& e) {
       throw ConfigError(mpath + ": not a bench manifest: " + e.what());
     }
@@ -227,7 +205,7 @@ int runMerge(const BenchOptions& o, const std::string& command) {
   double wall = 0;
   for (const std::string& dir : o.merge_dirs) {
     const std::string mpath = dir + "/manifest.json";
-    const Manifest m = manifestFromJson(readText(mpath), mpath);
+    const Manifest m = manifestFromJson(bench::readText(mpath), mpath);
     if (!merged) {
       merged = m;
     } else if (m.fingerprint != merged->fingerprint || m.seed != merged->seed) {

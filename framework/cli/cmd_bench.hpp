@@ -163,5 +163,11 @@ double quantile(std::vector<double> v, double q);
 std::string fmt(double v, int precision = 3);
 std::string hostName();
 std::string cpuDescription();
+// Shared by every bench kind's sweep and merge.
+void parseShard(const std::string& text, int& index, int& count);  // "I/N"; ConfigError naming it
+std::string readText(const std::string& path);                     // ConfigError when missing
+std::string utcNow();                                              // 2026-12-13T10:35:29Z
+// FNV-1a over the parts, hex: shards must come from the same files (their text, not their names).
+std::string textFingerprint(const std::vector<std::string>& parts);
 
 }  // namespace mavplan::cli::bench

@@ -41,21 +41,7 @@ struct MappingManifest {
   MappingLayout layout;
 };
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": file not found");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string fingerprintOf(const std::string& file) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the bench file's text
-  for (unsigned char c : readText(file)) h = (h ^ c) * 1099511628211ull;
-  std::ostringstream s;
-  s << std::hex << h;
-  return s.str();
-}
+std::string fingerprintOf(const std::string& file) { return bench::textFingerprint({bench::readText(file)}); }
 
 std::string toJson(const MappingManifest& m) {
   const nlohmann::json j = {{"kind", "mapping"},
@@ -80,7 +66,7 @@ std::string toJson(const MappingManifest& m) {
 
 MappingManifest manifestFrom(const std::string& path) {
   try {
-    const nlohmann::json j = nlohmann::json::parse(readText(path));
+    const nlohmann::json j = nlohmann::json::parse(bench::readText(path));
     if (j.value("kind", std::string()) != "mapping")
       throw ConfigError(path + ": not a kind: mapping manifest");
     MappingManifest m;
@@ -150,29 +136,9 @@ std::vector<MappingUnitRecord> readRecords(const std::string& dir) {
   std::vector<MappingUnitRecord> out;
   if (!fs::is_directory(dir + "/runs")) return out;
   for (const auto& e : fs::directory_iterator(dir + "/runs"))
-    if (e.path().extension() == ".json") out.push_back(mb::unitRecordFromJson(readText(e.path()), e.path()));
+    if (e.path().extension() == ".json")
+      out.push_back(mb::unitRecordFromJson(bench::readText(e.path()), e.path()));
   return out;
-}
-
-void parseShard(const std::string& text, int& index, int& count) {
-  const auto slash = text.find('/');
-  try {
-    std::size_t a = 0, b = 0;
-    if (slash == std::string::npos) throw std::invalid_argument("no slash");
-    index = std::stoi(text.substr(0, slash), &a);
-    count = std::stoi(text.substr(slash + 1), &b);
-    if (a != slash || b != text.size() - slash - 1) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    throw ConfigError("--shard '" + text + "': expected I/N, e.g. 1/4");
-  }
-  if (count < 1 || index < 1 || index > count) throw ConfigError("--shard '" + text + "': need 1 <= I <= N");
-}
-
-std::string utcNow() {
-  const std::time_t now = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
-  return buf;
 }
 
 }  // namespace
@@ -182,7 +148,7 @@ int runMappingSweep(const std::string& bench_file, const std::string& out_dir, c
   std::vector<MappingUnit> all;
   const MappingLayout layout = mb::planMappingBench(bench_file, all);  // checked before any unit
   int shard_index = 1, shard_count = 1;
-  if (!options.shard.empty()) parseShard(options.shard, shard_index, shard_count);
+  if (!options.shard.empty()) bench::parseShard(options.shard, shard_index, shard_count);
   std::vector<MappingUnit> units;
   for (const MappingUnit& u : all)
     if (static_cast<int>(u.index % shard_count) == shard_index - 1) units.push_back(u);
@@ -198,7 +164,7 @@ int runMappingSweep(const std::string& bench_file, const std::string& out_dir, c
   m.command = command;
   m.host = bench::hostName();
   m.cpu = bench::cpuDescription();
-  m.started_at = utcNow();
+  m.started_at = bench::utcNow();
   m.total_units = all.size();
   m.planned = units.size();
   m.shard_index = shard_index;
@@ -232,7 +198,7 @@ int runMappingSweep(const std::string& bench_file, const std::string& out_dir, c
     const std::string json = base(i) + ".json";
     MappingUnitRecord r;
     if (end.exited() && (end.exitCode() == 0 || end.exitCode() == 3) && fs::exists(json)) {
-      r = mb::unitRecordFromJson(readText(json), json);
+      r = mb::unitRecordFromJson(bench::readText(json), json);
     } else {
       r = failedRecord(units[i], bench::describeFailure(end, tasks[i]));
       writeRecord(json, r);  // so merge sees failed units too

@@ -243,48 +243,11 @@ std::vector<FlightRow> flyAll(const MissionBench& b, const std::vector<Flight>& 
   return rows;
 }
 
-int parseShard(const std::string& text, int& count) {
-  const auto slash = text.find('/');
-  int index = 0;
-  try {
-    std::size_t a = 0, c = 0;
-    if (slash == std::string::npos) throw std::invalid_argument("no slash");
-    index = std::stoi(text.substr(0, slash), &a);
-    count = std::stoi(text.substr(slash + 1), &c);
-    if (a != slash || c != text.size() - slash - 1) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    throw ConfigError("--shard '" + text + "': expected I/N, e.g. 1/4");
-  }
-  if (count < 1 || index < 1 || index > count) throw ConfigError("--shard '" + text + "': need 1 <= I <= N");
-  return index;
-}
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": file not found");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Shards must come from the same bench file and missions: a hash of their text.
 std::string fingerprintOf(const MissionBench& b) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
-  auto add = [&](const std::string& text) {
-    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  };
-  add(readText(b.file));
-  for (const std::string& m : b.missions) add("|mission=" + readText(m));
-  std::ostringstream s;
-  s << std::hex << h;
-  return s.str();
-}
-
-std::string utcNow() {
-  const std::time_t now = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return buf;
+  std::vector<std::string> parts{bench::readText(b.file)};
+  for (const std::string& m : b.missions) parts.push_back("|mission=" + bench::readText(m));
+  return bench::textFingerprint(parts);
 }
 
 }  // namespace
@@ -295,7 +258,7 @@ int runMissionBench(const std::string& bench_file, const std::string& out_dir, c
   std::vector<Flight> all;
   const MissionBench b = loadMissionBench(bench_file, all);  // every name checked before any flight
   int shard_count = 1, shard_index = 1;
-  if (!options.shard.empty()) shard_index = parseShard(options.shard, shard_count);
+  if (!options.shard.empty()) bench::parseShard(options.shard, shard_index, shard_count);
   std::vector<Flight> flights;
   for (const Flight& f : all)
     if (static_cast<int>(f.index % shard_count) == shard_index - 1) flights.push_back(f);
@@ -309,7 +272,7 @@ int runMissionBench(const std::string& bench_file, const std::string& out_dir, c
   m.command = command;
   m.host = bench::hostName();
   m.cpu = bench::cpuDescription();
-  m.started_at = utcNow();
+  m.started_at = bench::utcNow();
   m.total_flights = all.size();
   m.planned = flights.size();
   m.shard_index = shard_index;
@@ -345,7 +308,7 @@ int runMissionMerge(const std::vector<std::string>& dirs, const std::string& out
   double wall = 0.0;
   for (const std::string& dir : dirs) {
     const std::string mpath = dir + "/manifest.json";
-    const MissionManifest m = mission_bench::manifestFromJson(readText(mpath), mpath);
+    const MissionManifest m = mission_bench::manifestFromJson(bench::readText(mpath), mpath);
     if (!merged)
       merged = m;
     else if (m.fingerprint != merged->fingerprint || m.total_flights != merged->total_flights)
@@ -358,7 +321,7 @@ int runMissionMerge(const std::vector<std::string>& dirs, const std::string& out
     for (const auto& entry : fs::directory_iterator(dir + "/runs")) {
       const std::string rpath = entry.path().string() + "/row.json";
       if (!fs::exists(rpath)) continue;  // cut short by Ctrl-C or a hard kill: not a finished flight
-      FlightRow r = mission_bench::rowFromJson(readText(rpath), rpath);
+      FlightRow r = mission_bench::rowFromJson(bench::readText(rpath), rpath);
       const auto it = rows.find(r.index);
       if (it != rows.end()) {
         const FlightRow& o = it->second.first;

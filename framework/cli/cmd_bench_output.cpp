@@ -1,6 +1,7 @@
 // The manifest (what the outputs need besides the runs), results.csv, and writeOutputs().
 #include "cmd_bench.hpp"
 
+#include <mavplan/errors.hpp>
 #include <mavplan/planning.hpp>
 
 #include <nlohmann/json.hpp>
@@ -9,11 +10,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace mavplan::cli::bench {
 
@@ -50,6 +53,44 @@ std::string cpuDescription() {
       break;
     }
   return model + ", " + std::to_string(sysconf(_SC_NPROCESSORS_ONLN)) + " cores";
+}
+
+void parseShard(const std::string& text, int& index, int& count) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t a = 0, b = 0;
+    index = std::stoi(text.substr(0, slash), &a);
+    count = std::stoi(text.substr(slash + 1), &b);
+    if (a != slash || b != text.size() - slash - 1) throw std::invalid_argument("trailing text");
+  } catch (const std::exception&) {
+    throw ConfigError("--shard '" + text + "': expected I/N, e.g. 1/4");
+  }
+  if (count < 1 || index < 1 || index > count) throw ConfigError("--shard '" + text + "': need 1 <= I <= N");
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": file not found");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string utcNow() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buf;
+}
+
+std::string textFingerprint(const std::vector<std::string>& parts) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const std::string& part : parts)
+    for (unsigned char c : part) h = (h ^ c) * 1099511628211ull;
+  std::ostringstream s;
+  s << std::hex << h;
+  return s.str();
 }
 
 Manifest makeManifest(const BenchSpec& spec) {

@@ -26,18 +26,6 @@ const std::vector<std::string> kExperimentKeys = {
     "planners",    "reference",    "problems",        "worlds",   "runs",
     "termination", "time_limit_s", "memory_limit_mb", "timeout_s"};
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 1469598103934665603ull) {
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 // File paths or simple globs ("worlds/table1_boxes_*.yaml"), relative to the bench file.
 std::vector<std::string> expandGlob(const ConfigNode& item) {
   const std::string path = item.resolvePath(item.asString());
@@ -295,11 +283,9 @@ BenchSpec loadBenchSpec(const std::string& path, const Overrides& overrides, boo
       }
 
   // The planner registry is part of the sweep: a run must not see a registry edited mid-sweep.
-  std::ostringstream fp;
-  fp << std::hex
-     << fnv1a(readText(spec.file) + "|planners=" + readText(spec.planners_file) +
-              "|runs=" + std::to_string(overrides.runs) + "|seed=" + std::to_string(spec.seed));
-  spec.fingerprint = fp.str();
+  spec.fingerprint =
+      textFingerprint({readText(spec.file), "|planners=" + readText(spec.planners_file),
+                       "|runs=" + std::to_string(overrides.runs) + "|seed=" + std::to_string(spec.seed)});
   return spec;
 }
 
