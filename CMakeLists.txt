@@ -17,6 +17,12 @@ endif()
 set(MAVPLAN_SANITIZE "" CACHE STRING "Sanitizer: '', address or thread")
 if(MAVPLAN_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Eigen turns to its own offset-storing aligned malloc when it sees __SANITIZE_ADDRESS__, but
+  # Debian's PCL/FCL were built with plain malloc: both inline the same weak symbols
+  # (Eigen::internal::aligned_malloc/free), the loader binds some of PCL's calls to ours, and
+  # PCL frees with free() what our copy allocated (ASan bad-free inside RANSAC). glibc and ASan
+  # both return 16-byte aligned memory on x86_64, so tell Eigen so and match the libraries.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
 elseif(MAVPLAN_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)

@@ -351,6 +351,11 @@ TEST(Bench, CrashingRunIsRecordedAsFailedAndTheSweepGoesOn) {
 }
 
 TEST(Bench, RunsOverTheMemoryCapAreRecordedAsFailed) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // The cap is an address-space limit (RLIMIT_AS); ASan and TSan reserve terabytes of shadow
+  // memory at start-up, so under them no capped run can start at all.
+  GTEST_SKIP() << "an address-space cap cannot hold a sanitized process's shadow memory";
+#endif
   // 300 MB of address space: enough to start and plan, not for the hog's 8 GB.
   const std::string bench = benchFile("bench_memcap",
                                       "planners: [hog, rrtconnect]\nworlds: [bench_tiny_world.yaml]\n"

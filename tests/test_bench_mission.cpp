@@ -274,6 +274,15 @@ TEST(BenchMission, MergeRejectsShardsOfAnotherSweepOrKind) {
   EXPECT_NE(k.all().find("kind: planning"), std::string::npos) << k.all();
 }
 
+// The finished flights must succeed below, and the watchdogs count scaled clock seconds (0.5 s
+// without odometry: hover): a sanitized build, several times slower, hovers to the mission
+// timeout at 20x, so it flies this one at 2x.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+const std::string kInterruptSpeed = "2";
+#else
+const std::string kInterruptSpeed = "20";
+#endif
+
 // Ctrl-C through the shared pool: no new flight starts, the running one is killed and dropped
 // (its directory removed), and the outputs hold exactly the finished flights.
 TEST(BenchMission, InterruptKeepsEveryFinishedFlight) {
@@ -281,7 +290,8 @@ TEST(BenchMission, InterruptKeepsEveryFinishedFlight) {
       writeTestFile("bench_mission_sigint.yaml", (tinyMission(),
                                                   "name: bench_mission_sigint\nkind: mission\n"
                                                   "missions: [mission_bench_line.yaml]\n"
-                                                  "seeds: {first: 0, count: 50}\nspeed: 20\n"));
+                                                  "seeds: {first: 0, count: 50}\nspeed: " +
+                                                      kInterruptSpeed + "\n"));
   const std::string out = kData + "/bench_mission_sigint", log = kData + "/bench_mission_sigint.txt";
   fs::remove_all(out);
   const std::string exe = std::string(MAVPLAN_BINARY_DIR) + "/bin/mavplan";
