@@ -97,6 +97,9 @@ TEST(Executive, ObstacleOnThePathIsReplannedAroundOnce) {
   EXPECT_TRUE(result.replans.front().solved);
   EXPECT_TRUE(std::isfinite(result.replans.front().latency_ms));
   EXPECT_TRUE(hasEvent(result, "state", "-> replanning"));
+  // The conflict names its cause (the wall is in the map; no mover is tracked here).
+  EXPECT_TRUE(hasEvent(result, "conflict", "(mapped obstacle at "));
+  EXPECT_FALSE(hasEvent(result, "conflict", "predicted mover"));
   // It went around the wall: at the wall's x it was off the line.
   bool passed_aside = false;
   for (const auto& s : result.trajectory)

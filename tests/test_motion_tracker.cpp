@@ -122,7 +122,9 @@ TEST(MotionTracker, SegmentDistances) {
 TEST(MotionTracker, PredictionBlocksWhereTheMoverWillBeWhenTheVehicleArrives) {
   MotionConfig c = config();
   c.planning_speed_mps = 1.0;
-  c.time_window_s = 0.5;
+  c.early_slack_s = 0.5;
+  c.late_slack_s = 0.5;
+  c.slack_growth = 0.0;
   c.prediction_horizon_s = 6.0;
   // A mover 4 m ahead, 2 m to the side, crossing the path at 1 m/s.
   const auto base = std::make_shared<HalfPlaneQuery>();
@@ -138,6 +140,40 @@ TEST(MotionTracker, PredictionBlocksWhereTheMoverWillBeWhenTheVehicleArrives) {
   EXPECT_TRUE(q->nearestObstacle(Vec3(4, 3.5, 2)).has_value());
   // No movers: the snapshot itself.
   EXPECT_EQ(predictMovers(base, {}, Vec3::Zero(), 0.0, c), base);
+}
+
+TEST(MotionTracker, SegmentsAreTimedAlongTheirLength) {
+  MotionConfig c = config();
+  c.planning_speed_mps = 1.0;
+  c.early_slack_s = 0.5;
+  c.late_slack_s = 0.5;
+  c.slack_growth = 0.0;
+  c.prediction_horizon_s = 6.0;
+  const auto base = std::make_shared<HalfPlaneQuery>();
+  const RobotBody body = RobotBody::sphere(0.1);
+  const Vec3 o(0, 0, 2), end(5, 0, 2);
+  // Crossing the path at t = 2.5 s; the vehicle gets there at t = 4 s, when the mover is 1.5 m
+  // past: free, although the segment and the mover's track over the segment's whole time span
+  // cross.
+  auto passed = mover(Vec3(4, -2.5, 2), Vec3(0, 1, 0));
+  passed.radius_m = 0.2;
+  EXPECT_TRUE(predictMovers(base, {passed}, o, 0.0, c)->isSegmentFree(o, end, body));
+  // Crossing at t = 4 s, when the vehicle is there: blocked.
+  auto meets = mover(Vec3(4, -4, 2), Vec3(0, 1, 0));
+  meets.radius_m = 0.2;
+  EXPECT_FALSE(predictMovers(base, {meets}, o, 0.0, c)->isSegmentFree(o, end, body));
+  // A replan's wider margin: 0.5 m more blocks the pieces the mover passes ~0.56 m from, but
+  // not the vehicle's own position beside a mover 0.15 m clear of the body.
+  EXPECT_FALSE(predictMovers(base, {passed}, o, 0.0, c, 0.5)->isSegmentFree(o, end, body));
+  auto beside = mover(Vec3(0, -0.45, 2), Vec3(1, 0, 0));
+  beside.radius_m = 0.2;
+  EXPECT_TRUE(predictMovers(base, {beside}, o, 0.0, c)->isFree(o, body));
+  EXPECT_TRUE(predictMovers(base, {beside}, o, 0.0, c, 0.5)->isFree(o, body));
+  EXPECT_FALSE(predictMovers(base, {beside}, o, 0.0, c, 0.5)->isFree(Vec3(1.5, 0, 2), body));
+  // Crossing at t = 4.4 s: inside the slack, blocked too.
+  auto late = mover(Vec3(4, -4.4, 2), Vec3(0, 1, 0));
+  late.radius_m = 0.2;
+  EXPECT_FALSE(predictMovers(base, {late}, o, 0.0, c)->isSegmentFree(o, end, body));
 }
 
 TEST(MotionTracker, EvadesAMoverClosingInOnAHoveringVehicle) {
@@ -163,6 +199,11 @@ TEST(MotionTracker, EvadesAMoverClosingInOnAHoveringVehicle) {
       chooseEvasion(p, Vec3::Zero(), {mover(Vec3(-3, 0, 2), Vec3(-1, 0, 0))}, 0.0, body, nullptr, c).evade);
   EXPECT_FALSE(
       chooseEvasion(p, Vec3::Zero(), {mover(Vec3(-3, 3, 2), Vec3(1.5, 0, 0))}, 0.0, body, nullptr, c).evade);
+  // Within evade_distance_m but leaving: the gap only grows, nothing to do; touching: evade.
+  EXPECT_FALSE(
+      chooseEvasion(p, Vec3::Zero(), {mover(Vec3(-1.1, 0, 2), Vec3(-1, 0, 0))}, 0.0, body, nullptr, c).evade);
+  EXPECT_TRUE(
+      chooseEvasion(p, Vec3::Zero(), {mover(Vec3(-0.7, 0, 2), Vec3(-1, 0, 0))}, 0.0, body, nullptr, c).evade);
 }
 
 TEST(MotionTracker, RejectsBadConfig) {
@@ -173,6 +214,9 @@ TEST(MotionTracker, RejectsBadConfig) {
   c.min_speed_mps = 10.0;
   EXPECT_THROW(c.validate(), std::invalid_argument);
   c = config();
-  c.time_window_s = std::nan("");
+  c.early_slack_s = std::nan("");
   EXPECT_THROW(MotionTracker{c}, std::invalid_argument);
+  c = config();
+  c.slack_growth = 1.0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
 }

@@ -18,7 +18,8 @@
 //              of `state_` (atomic, read anywhere) and of the command target (`target_`, under
 //              `target_mutex_`); it posts replan requests and takes results (`plan_mutex_`).
 //              Movers are evaded here (state `evading`) and wrapped into each cycle's snapshot
-//              (predictMovers) before the conflict check; the planner gets that wrapped snapshot.
+//              (predictMovers) before the conflict check; the planner gets the same snapshot
+//              with each mover plan_margin_m wider.
 //   planner    waits on `plan_cv_` for a request, plans on the request's map snapshot without
 //              holding any lock, posts the outcome and notifies the estimator.
 //   command    wakes at command_rate_hz on the drone's clock, whatever the planner does: reads
@@ -38,6 +39,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <mutex>
@@ -458,6 +460,21 @@ struct Executive::Impl {
     target = t;
   }
 
+  // What blocks the conflicting stretch: the map itself, or only a mover's prediction.
+  std::string conflictCause(const EstimatorUpdate& u, const ObstacleQuery& mapped) const {
+    RobotBody body = config.estimator.body;
+    if (!u.conflict_plain_body) {
+      body.radius_m += config.estimator.safety_margin_m;
+      body.size_m += Vec3::Constant(2.0 * config.estimator.safety_margin_m);
+    }
+    const Vec3& c = u.conflict_to;
+    char at[64];
+    std::snprintf(at, sizeof at, " at %.2f %.2f %.2f", c.x(), c.y(), c.z());
+    return (mapped.isSegmentFree(u.conflict_from, u.conflict_to, body) ? "predicted mover"
+                                                                       : "mapped obstacle") +
+           std::string(u.conflict_plain_body ? ", plain body" : "") + at;
+  }
+
   // Away from a mover at evade speed (zero direction: every way is blocked, hold).
   void publishEvasion(const Vec3& p, const Vec3& direction) {
     CommandTarget t;
@@ -661,8 +678,9 @@ struct Executive::Impl {
       }
 
       // 2c. The rest sees the movers predicted along their velocity.
+      const ObstacleQueryPtr mapped = snapshot;
       if (config.motion.enabled && snapshot)
-        snapshot = predictMovers(snapshot, std::move(tracked), p, now, config.motion);
+        snapshot = predictMovers(snapshot, tracked, p, now, config.motion);
 
       // 3. The estimator: window, pops, conflict check (no new request while retry waits).
       const bool may_request = now >= retry_at;
@@ -682,12 +700,22 @@ struct Executive::Impl {
       if (update.request) {
         in_flight = update.request;
         detected_wall = WallClock::now();
-        if (!conflict_open) conflict_since = detected_wall, conflict_open = true;
+        if (!conflict_open) {
+          conflict_since = detected_wall;
+          conflict_open = true;
+        }
         event("conflict", "obstacle " + std::to_string(update.conflict_distance_m) +
-                              " m ahead on T_online; request " + std::to_string(update.request->id));
+                              " m ahead on T_online (" + conflictCause(update, *mapped) + "); request " +
+                              std::to_string(update.request->id));
+        // The planner keeps plan_margin_m more from each mover than the check asks for: a
+        // path grazing a prediction is in conflict again as soon as the mover moves on.
+        ObstacleQueryPtr plan_snapshot = snapshot;
+        if (config.motion.enabled && mapped && !tracked.empty())
+          plan_snapshot =
+              predictMovers(mapped, std::move(tracked), p, now, config.motion, config.motion.plan_margin_m);
         {
           std::lock_guard<std::mutex> lock(plan_mutex);
-          plan_request = Job{*update.request, snapshot};
+          plan_request = Job{*update.request, plan_snapshot};
         }
         plan_cv.notify_all();
         setState(ExecState::Replanning, "conflict on T_online");

@@ -92,8 +92,11 @@ void readMotion(const ConfigNode& n, MotionConfig& c, double max_speed_mps, doub
                "track_timeout_s",
                "inflation_m",
                "prediction_horizon_s",
-               "time_window_s",
+               "early_slack_s",
+               "late_slack_s",
+               "slack_growth",
                "planning_speed_mps",
+               "plan_margin_m",
                "evade_horizon_s",
                "evade_distance_m",
                "evade_speed_mps",
@@ -112,8 +115,11 @@ void readMotion(const ConfigNode& n, MotionConfig& c, double max_speed_mps, doub
   c.track_timeout_s = n.getDouble("track_timeout_s", c.track_timeout_s, 0.01, 100);
   c.inflation_m = n.getDouble("inflation_m", c.inflation_m, 0.0, 100);
   c.prediction_horizon_s = n.getDouble("prediction_horizon_s", c.prediction_horizon_s, 0.01, 1000);
-  c.time_window_s = n.getDouble("time_window_s", c.time_window_s, 0.0, 1000);
+  c.early_slack_s = n.getDouble("early_slack_s", c.early_slack_s, 0.0, 1000);
+  c.late_slack_s = n.getDouble("late_slack_s", c.late_slack_s, 0.0, 1000);
+  c.slack_growth = n.getDouble("slack_growth", c.slack_growth, 0.0, 0.99);
   c.planning_speed_mps = n.getDouble("planning_speed_mps", max_speed_mps, 0.01, 100);
+  c.plan_margin_m = n.getDouble("plan_margin_m", c.plan_margin_m, 0.0, 100);
   c.evade_horizon_s = n.getDouble("evade_horizon_s", c.evade_horizon_s, 0.01, 100);
   c.evade_distance_m = n.getDouble("evade_distance_m", c.evade_distance_m, 0.0, 100);
   c.evade_speed_mps = n.getDouble("evade_speed_mps", max_speed_mps, 0.01, 100);

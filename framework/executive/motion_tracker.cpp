@@ -38,8 +38,15 @@ void MotionConfig::validate() const {
   if (!(std::isfinite(min_height_m))) throw std::invalid_argument("motion: min_height_m must be finite");
   if (!(std::isfinite(inflation_m) && inflation_m >= 0.0))
     throw std::invalid_argument("motion: inflation_m must be >= 0");
-  if (!(std::isfinite(time_window_s) && time_window_s >= 0.0))
-    throw std::invalid_argument("motion: time_window_s must be >= 0");
+  if (!(std::isfinite(plan_margin_m) && plan_margin_m >= 0.0))
+    throw std::invalid_argument("motion: plan_margin_m must be >= 0");
+  if (!(std::isfinite(early_slack_s) && early_slack_s >= 0.0))
+    throw std::invalid_argument("motion: early_slack_s must be >= 0");
+  if (!(std::isfinite(late_slack_s) && late_slack_s >= 0.0))
+    throw std::invalid_argument("motion: late_slack_s must be >= 0");
+  // 1 or more: a point's blocked window would reach back to "now" however far out it is.
+  if (!(std::isfinite(slack_growth) && slack_growth >= 0.0 && slack_growth < 1.0))
+    throw std::invalid_argument("motion: slack_growth must be in [0, 1)");
   if (!(std::isfinite(evade_distance_m) && evade_distance_m >= 0.0))
     throw std::invalid_argument("motion: evade_distance_m must be >= 0");
   if (min_cluster_points < 1) throw std::invalid_argument("motion: min_cluster_points must be >= 1");
@@ -202,7 +209,11 @@ std::vector<MovingObstacle> MotionTracker::movers() const {
       m.z_min = std::min(m.z_min, c.z_min);
       m.z_max = std::max(m.z_max, c.z_max);
     }
+    // The lidar sees one face and a few rings of it: widen it, and heighten it as much (a
+    // vehicle planned to pass just over the crate's seen top came down onto it).
     m.radius_m += config_.inflation_m;
+    m.z_min -= config_.inflation_m;
+    m.z_max += config_.inflation_m;
     out.push_back(m);
   }
   return out;
@@ -236,8 +247,13 @@ namespace {
 class PredictedQuery final : public ObstacleQuery {
  public:
   PredictedQuery(ObstacleQueryPtr base, std::vector<MovingObstacle> movers, const Vec3& origin, double now_s,
-                 const MotionConfig& c)
-      : base_(std::move(base)), movers_(std::move(movers)), origin_(origin), now_(now_s), config_(c) {}
+                 const MotionConfig& c, double extra_margin_m)
+      : base_(std::move(base)),
+        movers_(std::move(movers)),
+        origin_(origin),
+        now_(now_s),
+        config_(c),
+        extra_margin_m_(extra_margin_m) {}
 
   bool isFree(const Vec3& p, const RobotBody& body) const override {
     return base_->isFree(p, body) && moverGap(p, body.boundingRadius()) > 0.0;
@@ -245,13 +261,19 @@ class PredictedQuery final : public ObstacleQuery {
   bool isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const override {
     if (!base_->isSegmentFree(a, b, body)) return false;
     const double r = body.boundingRadius();
-    const double t_min = distanceToSegment2d(origin_, a, b) / config_.planning_speed_mps;
-    const double t_max = std::max(flatNorm(a - origin_), flatNorm(b - origin_)) / config_.planning_speed_mps;
     for (const MovingObstacle& m : movers_) {
       if (std::max(a.z(), b.z()) < m.z_min - r || std::min(a.z(), b.z()) > m.z_max + r) continue;
-      Vec3 s0, s1;
-      if (!sweep(m, t_min, t_max, s0, s1)) continue;
-      if (segmentDistance2d(a, b, s0, s1) < m.radius_m + r) return false;
+      // The whole segment against the mover's sweep over every time the segment could be
+      // flown: free there is free. Otherwise time it piece by piece (each piece against the
+      // stretch the mover sweeps while the vehicle could be on that piece).
+      // (The whole-segment test takes the full extra margin so it never passes a piece that the
+      // piece test, with its ramped margin, would block.)
+      if (!pieceHits(m, a, b, r + extra_margin_m_)) continue;
+      const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kPieceM)));
+      for (int i = 0; i < pieces; ++i) {
+        const Vec3 p0 = a + (b - a) * (double(i) / pieces), p1 = a + (b - a) * (double(i + 1) / pieces);
+        if (pieceHits(m, p0, p1, r + extraMargin(distanceToSegment2d(origin_, p0, p1)))) return false;
+      }
     }
     return true;
   }
@@ -279,10 +301,24 @@ class PredictedQuery final : public ObstacleQuery {
   double resolution_m() const override { return base_->resolution_m(); }
 
  private:
+  // Pieces a segment is timed in: at 1.5 m/s a piece takes ~0.17 s, well inside the slack.
+  static constexpr double kPieceM = 0.25;
+  // The piece a-b comes (horizontally) within m's radius + reach_m of where m is while the
+  // vehicle could be on the piece.
+  bool pieceHits(const MovingObstacle& m, const Vec3& a, const Vec3& b, double reach_m) const {
+    const double t_min = distanceToSegment2d(origin_, a, b) / config_.planning_speed_mps;
+    const double t_max = std::max(flatNorm(a - origin_), flatNorm(b - origin_)) / config_.planning_speed_mps;
+    Vec3 s0, s1;
+    return sweep(m, t_min, t_max, s0, s1) && segmentDistance2d(a, b, s0, s1) < m.radius_m + reach_m;
+  }
+  // extra_margin_m at distance d from the vehicle (ramped in over the first kRampM).
+  static constexpr double kRampM = 1.0;
+  double extraMargin(double d) const { return extra_margin_m_ * std::min(1.0, d / kRampM); }
   // The stretch mover m sweeps while the vehicle could arrive between t_min and t_max from now.
   bool sweep(const MovingObstacle& m, double t_min, double t_max, Vec3& s0, Vec3& s1) const {
-    const double t0 = std::max(0.0, t_min - config_.time_window_s);
-    const double t1 = std::min(config_.prediction_horizon_s, t_max + config_.time_window_s);
+    const double t0 = std::max(0.0, t_min - config_.early_slack_s - config_.slack_growth * t_min);
+    const double t1 =
+        std::min(config_.prediction_horizon_s, t_max + config_.late_slack_s + config_.slack_growth * t_max);
     if (t0 > config_.prediction_horizon_s) return false;
     s0 = m.centerAt(now_ + t0);
     s1 = m.centerAt(now_ + std::max(t0, t1));
@@ -296,7 +332,8 @@ class PredictedQuery final : public ObstacleQuery {
       if (p.z() < m.z_min - body_r || p.z() > m.z_max + body_r) continue;
       Vec3 s0, s1;
       if (!sweep(m, t, t, s0, s1)) continue;
-      gap = std::min(gap, distanceToSegment2d(p, s0, s1) - m.radius_m - body_r);
+      gap = std::min(
+          gap, distanceToSegment2d(p, s0, s1) - m.radius_m - extraMargin(flatNorm(p - origin_)) - body_r);
     }
     return gap;
   }
@@ -310,32 +347,36 @@ class PredictedQuery final : public ObstacleQuery {
     Vec3 axis = s0 + s * (s1 - s0);
     axis.z() = std::clamp(p.z(), m.z_min, m.z_max);
     const Vec3 away = flat(p - axis);
-    const double n = away.norm();
-    return n > m.radius_m ? Vec3(axis + away * (m.radius_m / n)) : p;  // inside: the point itself
+    const double n = away.norm(), radius = m.radius_m + extraMargin(flatNorm(p - origin_));
+    return n > radius ? Vec3(axis + away * (radius / n)) : p;  // inside: the point itself
   }
   ObstacleQueryPtr base_;
   std::vector<MovingObstacle> movers_;
   Vec3 origin_;
   double now_;
   MotionConfig config_;
+  double extra_margin_m_;
 };
 }  // namespace
 
 ObstacleQueryPtr predictMovers(ObstacleQueryPtr base, std::vector<MovingObstacle> movers, const Vec3& origin,
-                               double now_s, const MotionConfig& config) {
+                               double now_s, const MotionConfig& config, double extra_margin_m) {
   if (!base || movers.empty()) return base;
-  return std::make_shared<PredictedQuery>(std::move(base), std::move(movers), origin, now_s, config);
+  return std::make_shared<PredictedQuery>(std::move(base), std::move(movers), origin, now_s, config,
+                                          extra_margin_m);
 }
 
 // ------------------------------------------------------------------ evasion
 namespace {
-// Smallest body-to-mover gap over [0, horizon] with the vehicle moving at constant `velocity`.
+// Smallest body-to-mover gap over [0, horizon] with the vehicle moving at constant `velocity`
+// (climbing or descending with it too: a vehicle coming down onto a mover's top is a threat).
 double minGap(const Vec3& p, const Vec3& velocity, const MovingObstacle& m, double now_s, double body_r,
               double horizon_s, double* at_s = nullptr) {
   double best = std::numeric_limits<double>::infinity();
-  if (p.z() < m.z_min - body_r || p.z() > m.z_max + body_r) return best;
   for (double t = 0.0; t <= horizon_s + 1e-9; t += 0.1) {
-    const double gap = flatNorm(p + velocity * t - m.centerAt(now_s + t)) - m.radius_m - body_r;
+    const Vec3 q = p + velocity * t;
+    if (q.z() < m.z_min - body_r || q.z() > m.z_max + body_r) continue;
+    const double gap = flatNorm(q - m.centerAt(now_s + t)) - m.radius_m - body_r;
     if (gap < best) {
       best = gap;
       if (at_s) *at_s = t;
@@ -373,7 +414,10 @@ EvasionDecision chooseEvasion(const Vec3& p, const Vec3& velocity_mps,
   double worst = std::numeric_limits<double>::infinity();
   for (const MovingObstacle& m : movers) {
     double at = 0.0;
-    const double gap = minGap(p, flat(velocity_mps), m, now_s, r, config.evade_horizon_s, &at);
+    const double gap = minGap(p, velocity_mps, m, now_s, r, config.evade_horizon_s, &at);
+    // Closest now and not touching: the gap only grows from here, fleeing gains nothing (it
+    // made a vehicle beside a passing mover flip between evading and following for seconds).
+    if (at <= 0.0 && gap > 0.0) continue;
     if (gap < worst) {
       worst = gap;
       d.mover_id = m.id;

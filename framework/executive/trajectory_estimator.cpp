@@ -202,6 +202,9 @@ EstimatorUpdate TrajectoryEstimator::update(const Vec3& p_current, const Obstacl
     const bool plain_only = exiting_margin && along < config_.margin_exit_m;
     if (!snapshot->isSegmentFree(prev, end, plain_only ? config_.body : body)) {
       conflict = end;
+      out.conflict_from = prev;
+      out.conflict_to = end;
+      out.conflict_plain_body = plain_only;
       break;
     }
     if (exiting_margin && snapshot->isFree(end, body)) exiting_margin = false;

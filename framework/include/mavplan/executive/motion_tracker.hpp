@@ -7,7 +7,9 @@
 //      a track moving faster than min_speed_mps is a mover;
 //   3. predictMovers(): wraps a map snapshot so each mover also occupies the stretch it will
 //      sweep around the time the vehicle could get there (arrival time = distance from the
-//      vehicle / planning speed, +- time_window_s, up to prediction_horizon_s). The estimator's
+//      vehicle / planning speed, with a slack that grows with the arrival time, up to
+//      prediction_horizon_s). A segment is timed piece by piece along its length, not as one
+//      block: a path crossing a mover's line after it has passed is free. The estimator's
 //      conflict check and the planner's validity check both use this wrapped snapshot;
 //   4. chooseEvasion(): a mover due to come closer than evade_distance_m within evade_horizon_s
 //      -> the escape direction (in the horizontal plane) that keeps the most distance from every
@@ -38,11 +40,22 @@ struct MotionConfig {
   double track_timeout_s = 0.6;       // a track unseen this long is dropped
   double inflation_m = 0.3;           // added to a mover's radius (lidar sees only one face)
   double prediction_horizon_s = 3.0;  // how far ahead movers are predicted
-  double time_window_s = 1.0;         // slack around the vehicle's arrival time
-  double planning_speed_mps = 1.5;    // vehicle speed assumed for arrival times
-  double evade_horizon_s = 2.0;       // look-ahead of the evasion check
-  double evade_distance_m = 0.5;      // predicted body-to-mover gap that triggers evasion
-  double evade_speed_mps = 1.5;       // escape speed
+  // A point at horizontal distance d is reached at t = d / planning_speed_mps at the earliest;
+  // a mover blocks it over [t - early_slack_s - slack_growth t, t + late_slack_s + slack_growth t].
+  // Late: the vehicle accelerates from a hover, turns and detours (its path is longer than d);
+  // early: the mover may be slower than its fitted velocity. Both grow with t because the
+  // prediction and the vehicle's timing get less certain the further out they are.
+  double early_slack_s = 0.2;
+  double late_slack_s = 0.5;
+  double slack_growth = 0.3;        // s of slack per s of arrival time, on each side
+  double planning_speed_mps = 1.5;  // vehicle speed assumed for arrival times
+  // Replans keep this much more from each predicted mover than the conflict check asks for
+  // (hysteresis: a new path grazing a prediction conflicts again at the next check), from 1 m
+  // out; ramped in from zero at the vehicle, whose own position must not become "occupied".
+  double plan_margin_m = 0.2;
+  double evade_horizon_s = 2.0;   // look-ahead of the evasion check
+  double evade_distance_m = 0.5;  // predicted body-to-mover gap that triggers evasion
+  double evade_speed_mps = 1.5;   // escape speed
   // The vehicle's acceleration when scoring escape directions: it reaches the escape speed from
   // its current velocity, it is not there at once (a mover as fast as the escape catches a
   // vehicle that only starts to flee along its line of motion).
@@ -99,15 +112,19 @@ double distanceToSegment2d(const Vec3& p, const Vec3& a, const Vec3& b);
 double segmentDistance2d(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1);
 
 // `base` plus the movers' predicted occupancy as seen from the vehicle at `origin` at `now_s`.
+// extra_margin_m widens every mover by that much from 1 m out (ramping in from zero at the
+// origin, so the vehicle's own position is judged as the conflict check judges it).
 ObstacleQueryPtr predictMovers(ObstacleQueryPtr base, std::vector<MovingObstacle> movers, const Vec3& origin,
-                               double now_s, const MotionConfig& config);
+                               double now_s, const MotionConfig& config, double extra_margin_m = 0.0);
 
 struct EvasionDecision {
   bool evade = false;
   Vec3 direction = Vec3::Zero();  // unit, horizontal
   int mover_id = 0;
   double time_to_closest_s = 0.0;
-  double predicted_gap_m = 0.0;  // body surface to mover surface at the closest approach
+  // Body surface to mover surface at the closest approach, over the movers still closing in (a
+  // mover whose closest approach is now, not touching, is moving away and does not count).
+  double predicted_gap_m = 0.0;
 };
 // Vehicle at `p` with velocity `velocity_mps`; `map` (may be null) vetoes escape directions
 // blocked, for the body plus map_margin_m, from 0.4 m out (the mover's own mapped points sit

@@ -59,7 +59,11 @@ struct EstimatorUpdate {
   bool conflict = false;                 // T_online blocked inside the avoid zone
   std::optional<ReplanRequest> request;  // set on the update that found a new conflict
   double conflict_distance_m = 0.0;      // when conflict
-  std::string error;                     // non-empty: the goal itself is blocked, no replan can help
+  // When conflict: the blocked stretch of T_online and whether it was checked with the plain
+  // body (leaving the margin) rather than the inflated one; lets the caller name the cause.
+  Vec3 conflict_from = Vec3::Zero(), conflict_to = Vec3::Zero();
+  bool conflict_plain_body = false;
+  std::string error;  // non-empty: the goal itself is blocked, no replan can help
 };
 
 class TrajectoryEstimator {
