@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <mavplan/config.hpp>
 #include <mavplan/executive/executive.hpp>
 #include <mavplan/executive/replanner.hpp>
@@ -257,6 +258,63 @@ TEST(Replanner, AStartInsideTheMarginHopsOutInsteadOfPlanningWithThePlainBody) {
   const ReplanOutcome plain = replanOnSnapshot(*registry, rc, request, world);
   ASSERT_TRUE(plain.solved) << plain.message;
   EXPECT_TRUE(plain.path.front().isApprox(request.start));
+}
+
+TEST(Replanner, AStartInsideTheMarginButNotItsHalfKeepsHalfTheMargin) {
+  auto world = wallAt(2.0);  // its face at x = 1.8
+  // A post whose face is 0.4 m from the straight line x = 1.3: the plain body passes it, half
+  // the margin (0.3 + 0.15 m) does not.
+  world->addBox(Vec3(0.8, 2, 2), Vec3(0.2, 0.2, 4));
+  auto registry = std::make_shared<mavplan::PlannerRegistry>(mavplan::PlannerRegistry::fromNode(
+      mavplan::ConfigNode::parse("planners: {rrtconnect: {type: ompl::geometric::RRTConnect}}")));
+  ReplannerConfig rc;
+  rc.planner_id = "rrtconnect";
+  rc.fallback_planner_id = "";
+  rc.start_escape_m = 0.0;  // no hop: the body choice alone
+  ReplanRequest request;
+  request.id = 1;
+  request.start = Vec3(1.3, 0, 2);  // 0.2 m from the wall's face: inside the margin, outside its half
+  request.goal = Vec3(1.3, 4, 2);
+  request.target = {request.start, request.goal};
+  mavplan::RobotBody half = rc.body;
+  half.radius_m += 0.5 * rc.safety_margin_m;
+  ASSERT_TRUE(world->isSegmentFree(request.start, request.goal, rc.body));
+  ASSERT_FALSE(world->isSegmentFree(request.start, request.goal, half));
+  const ReplanOutcome out = replanOnSnapshot(*registry, rc, request, world);
+  ASSERT_TRUE(out.solved) << out.message;
+  EXPECT_NEAR(out.margin_m, 0.5 * rc.safety_margin_m, 1e-9);
+  for (std::size_t i = 1; i < out.path.size(); ++i)
+    EXPECT_TRUE(world->isSegmentFree(out.path[i - 1], out.path[i], half)) << i;
+  // Closer than half the margin: the plain body.
+  request.start = Vec3(1.4, 0, 2);
+  const ReplanOutcome tight = replanOnSnapshot(*registry, rc, request, world);
+  ASSERT_TRUE(tight.solved) << tight.message;
+  EXPECT_NEAR(tight.margin_m, 0.0, 1e-9);
+  // Clear of the margin: all of it.
+  request.start = Vec3(0.5, -2, 2);
+  const ReplanOutcome clear = replanOnSnapshot(*registry, rc, request, world);
+  ASSERT_TRUE(clear.solved) << clear.message;
+  EXPECT_NEAR(clear.margin_m, rc.safety_margin_m, 1e-9);
+}
+
+TEST(BrakingSpeedLimit, CapsOnlyTheApproachToTheNearestObstacle) {
+  auto world = wallAt(2.0);  // its face at x = 1.8
+  const mavplan::RobotBody body = mavplan::RobotBody::sphere(0.3);
+  const Vec3 p(1.0, 0, 2);  // 0.5 m from the body's surface
+  const double toward = brakingSpeedLimit(p, p + Vec3(1, 0, 0), *world, body, 0.2, 1.0);
+  EXPECT_NEAR(toward, std::sqrt(2.0 * 1.0 * (0.5 - 0.2)), 1e-6);  // stops 0.2 m short
+  // At 45 degrees the approach is a component of the speed: the cap is higher by 1/cos.
+  EXPECT_NEAR(brakingSpeedLimit(p, p + Vec3(1, 1, 0), *world, body, 0.2, 1.0), toward * std::sqrt(2.0), 1e-6);
+  EXPECT_TRUE(std::isinf(brakingSpeedLimit(p, p + Vec3(0, 1, 0), *world, body, 0.2, 1.0)));   // along it
+  EXPECT_TRUE(std::isinf(brakingSpeedLimit(p, p + Vec3(-1, 0, 0), *world, body, 0.2, 1.0)));  // away
+  EXPECT_TRUE(std::isinf(brakingSpeedLimit(p, p + Vec3(1, 0, 0), *world, body, 0.2, 0.0)));   // off
+  // Heading along the wall but still moving toward it (a turn): the velocity counts.
+  EXPECT_NEAR(brakingSpeedLimit(p, p + Vec3(0, 1, 0), *world, body, 0.2, 1.0, Vec3(1.0, 0, 0)), toward, 1e-6);
+  EXPECT_TRUE(std::isinf(brakingSpeedLimit(p, p + Vec3(0, 1, 0), *world, body, 0.2, 1.0, Vec3(-1.0, 0, 0))));
+  // At the fail-safe distance: the creeping floor.
+  EXPECT_NEAR(brakingSpeedLimit(Vec3(1.3, 0, 2), Vec3(2.3, 0, 2), *world, body, 0.2, 1.0), 0.2, 1e-9);
+  // Further out, more room, a higher cap.
+  EXPECT_GT(brakingSpeedLimit(Vec3(0, 0, 2), Vec3(1, 0, 2), *world, body, 0.2, 1.0), toward);
 }
 
 TEST(Watchdog, VerdictsInOrderOfSeverity) {

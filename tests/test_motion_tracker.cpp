@@ -69,7 +69,10 @@ TEST(MotionTracker, ClustersCompactObjectsAndDropsGroundAndWalls) {
   for (double x = 0; x < 10; x += 0.1) pts.emplace_back(static_cast<float>(x), 0.0f, 0.05f);  // ground
   for (double y = -8; y < -2; y += 0.1)  // a wall, 6 m wide
     for (double z = 1; z < 3; z += 0.2) pts.emplace_back(8.0f, static_cast<float>(y), static_cast<float>(z));
-  const auto clusters = clusterPoints(pts, Vec3::Zero(), config());
+  MotionConfig wide = config();  // the sensor sits on the ground here: a view wide enough for all
+  wide.fov_up_deg = 60.0;
+  wide.fov_down_deg = -60.0;
+  const auto clusters = clusterPoints(pts, Vec3::Zero(), wide);
   ASSERT_EQ(clusters.size(), 2u);
   for (const Cluster& c : clusters) {
     EXPECT_NEAR(c.centroid.x(), 4.8, 0.15);
@@ -110,6 +113,37 @@ TEST(MotionTracker, NeedsAShortHistoryBeforeCallingATrackMoving) {
     tracker.update(scan, Vec3::Zero());
   }
   EXPECT_TRUE(tracker.movers().empty());
+}
+
+TEST(MotionTracker, AClusterReachingTheEdgeOfTheLidarsViewHasNoKnownTop) {
+  const MotionConfig c = config();  // +-15 deg, edge 2.5 deg
+  const Vec3 sensor(0, 0, 2);
+  // A crate 0.8 m tall at sensor height, 4 m away: its top (+5.7 deg) is seen.
+  std::vector<Eigen::Vector3f> crate;
+  addCylinder(crate, Vec3(4, 0, 0), 0.3, 1.6, 2.4);
+  auto clusters = clusterPoints(crate, sensor, c);
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_NEAR(clusters[0].z_max, 2.4, 1e-3);
+  EXPECT_NEAR(clusters[0].z_min, 1.6, 1e-3);
+  // A pole whose face is 2.2 m away, seen up to the top ring's height there (+15 deg: 2.59 m):
+  // it may go on above.
+  std::vector<Eigen::Vector3f> pole;
+  addCylinder(pole, Vec3(2.5, 0, 0), 0.3, 1.6, 2.6);
+  clusters = clusterPoints(pole, sensor, c);
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_TRUE(std::isinf(clusters[0].z_max) && clusters[0].z_max > 0);
+  EXPECT_NEAR(clusters[0].z_min, 1.6, 1e-3);
+  // A mover from it keeps the unbounded top: no height passes over it.
+  MotionTracker tracker(c);
+  for (int i = 0; i < 6; ++i) {
+    PointCloud scan;
+    scan.stamp_s = 0.1 * i;
+    for (const auto& p : pole) scan.points.push_back(p + Eigen::Vector3f(0, 0.1f * i, 0));
+    tracker.update(scan, sensor);
+  }
+  const auto movers = tracker.movers();
+  ASSERT_EQ(movers.size(), 1u);
+  EXPECT_TRUE(std::isinf(movers[0].z_max));
 }
 
 TEST(MotionTracker, SegmentDistances) {

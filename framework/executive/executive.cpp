@@ -110,6 +110,8 @@ void ExecutiveConfig::validate() const {
   requirePositive(estimator_rate_hz, "estimator_rate_hz");
   requirePositive(keep_flying_min_distance_m, "keep_flying_min_distance_m");
   requirePositive(escape_speed_mps, "escape_speed_mps");
+  if (!(std::isfinite(clearance_brake_mps2) && clearance_brake_mps2 >= 0.0))
+    throw std::invalid_argument("executive: clearance_brake_mps2 must be >= 0");
   if (!(std::isfinite(evade_time_to_contact_s) && evade_time_to_contact_s >= 0.0))
     throw std::invalid_argument("executive: evade_time_to_contact_s must be >= 0");
   requirePositive(odometry_timeout_s, "odometry_timeout_s");
@@ -141,6 +143,23 @@ WatchdogVerdict checkWatchdog(const WatchdogInput& in, const ExecutiveConfig& co
   if (in.replan_pending && in.replan_wall_age_s > config.planner_timeout_s)
     return WatchdogVerdict::PlannerTimeout;
   return WatchdogVerdict::Ok;
+}
+
+double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& mapped, const RobotBody& body,
+                         double fail_safe_distance_m, double brake_mps2, const Vec3& velocity_mps) {
+  const auto nearest = mapped.nearestObstacle(p);
+  const Vec3 heading = next - p;
+  if (!(brake_mps2 > 0.0) || !nearest || heading.norm() < 1e-6 || (nearest->point - p).norm() < 1e-6)
+    return std::numeric_limits<double>::infinity();
+  const Vec3 to_obstacle = (nearest->point - p).normalized();
+  // The commanded heading, or where the vehicle is actually going if that is more toward the
+  // obstacle (in a turn the vehicle lags its commands).
+  double toward = heading.normalized().dot(to_obstacle);
+  if (velocity_mps.norm() > 1e-3) toward = std::max(toward, velocity_mps.normalized().dot(to_obstacle));
+  if (toward <= 0.0) return std::numeric_limits<double>::infinity();
+  const double room = std::max(0.0, mapped.clearance(p, body) - fail_safe_distance_m);
+  // The floor lets a vehicle at the fail-safe distance still creep along its path.
+  return std::max(0.2, std::sqrt(2.0 * brake_mps2 * room) / toward);
 }
 
 PointCloud transformToWorld(const PointCloud& sensor_frame, const Pose& sensor_pose) {
@@ -426,12 +445,18 @@ struct Executive::Impl {
   }
 
   // ---------------------------------------------------------------- estimator thread
-  void publishTarget(bool hold, const Vec3* p = nullptr) {
+  void publishTarget(bool hold, const Vec3* p = nullptr, const ObstacleQuery* mapped = nullptr,
+                     const Vec3& velocity = Vec3::Zero()) {
     CommandTarget t;
     if (p)
       t.speed_limit_mps =
           estimator->speedLimit(*p, config.controller.max_speed_mps, config.controller.max_accel_mps2);
     t.next = estimator->next();
+    if (p && mapped && t.next && config.clearance_brake_mps2 > 0.0)
+      t.speed_limit_mps =
+          std::min(t.speed_limit_mps,
+                   brakingSpeedLimit(*p, *t.next, *mapped, config.estimator.body, config.fail_safe_distance_m,
+                                     config.clearance_brake_mps2, velocity));
     t.final_target = estimator->nextIsFinal();
     t.hold = hold || !t.next;
     std::lock_guard<std::mutex> lock(target_mutex);
@@ -572,7 +597,8 @@ struct Executive::Impl {
           event("replan",
                 "id " + std::to_string(result->first) + ", " + std::to_string(result->second.path.size()) +
                     " points" + (result->second.solved_by.empty() ? "" : ", by " + result->second.solved_by) +
-                    ", call " + std::to_string(1e3 * result->second.call_time_s) + " ms",
+                    ", margin " + std::to_string(result->second.margin_m) + " m" + ", call " +
+                    std::to_string(1e3 * result->second.call_time_s) + " ms",
                 latency_ms, planner_ms);
           if (state.load() == ExecState::Replanning) setState(ExecState::Following, "new T_online in use");
         } else {
@@ -730,7 +756,7 @@ struct Executive::Impl {
         hold = hold || !(config.keep_flying_while_replanning &&
                          update.conflict_distance_m > config.keep_flying_min_distance_m);
       if (s == ExecState::Replanning && !config.keep_flying_while_replanning) hold = true;
-      publishTarget(hold, &p);
+      publishTarget(hold, &p, mapped.get(), odom->velocity_mps);
 
       if (progress && now >= next_progress) {
         next_progress = now + 1.0;

@@ -46,11 +46,26 @@ void readController(const ConfigNode& n, ControllerConfig& c) {
 }
 
 void readExecutive(const ConfigNode& n, ExecutiveConfig& c, ReplannerConfig& r) {
-  n.allowOnly({"odometry_rate_hz", "estimator_rate_hz", "takeoff_altitude_m", "keep_flying_while_replanning",
-               "keep_flying_min_distance_m", "fail_safe_distance_m", "escape_speed_mps",
-               "evade_time_to_contact_s", "retry_delay_s", "max_consecutive_failures", "planner_time_limit_s",
-               "fallback_planner", "primary_time_limit_s", "start_escape_m", "backoff_after_failures",
-               "backoff_s", "planning_margin_m", "min_altitude_m", "max_altitude_m"});
+  n.allowOnly({"odometry_rate_hz",
+               "estimator_rate_hz",
+               "takeoff_altitude_m",
+               "keep_flying_while_replanning",
+               "keep_flying_min_distance_m",
+               "fail_safe_distance_m",
+               "escape_speed_mps",
+               "clearance_brake_mps2",
+               "evade_time_to_contact_s",
+               "retry_delay_s",
+               "max_consecutive_failures",
+               "planner_time_limit_s",
+               "fallback_planner",
+               "primary_time_limit_s",
+               "start_escape_m",
+               "backoff_after_failures",
+               "backoff_s",
+               "planning_margin_m",
+               "min_altitude_m",
+               "max_altitude_m"});
   c.odometry_rate_hz = n.getDouble("odometry_rate_hz", c.odometry_rate_hz, 0.1, 1000);
   c.estimator_rate_hz = n.getDouble("estimator_rate_hz", c.estimator_rate_hz, 0.1, 1000);
   if (n.has("takeoff_altitude_m"))
@@ -60,6 +75,7 @@ void readExecutive(const ConfigNode& n, ExecutiveConfig& c, ReplannerConfig& r) 
       n.getDouble("keep_flying_min_distance_m", c.keep_flying_min_distance_m, 0.01, 1e3);
   c.fail_safe_distance_m = n.getDouble("fail_safe_distance_m", c.fail_safe_distance_m, 0.0, 100);
   c.escape_speed_mps = n.getDouble("escape_speed_mps", c.escape_speed_mps, 0.01, 100);
+  c.clearance_brake_mps2 = n.getDouble("clearance_brake_mps2", c.clearance_brake_mps2, 0.0, 100);
   c.evade_time_to_contact_s = n.getDouble("evade_time_to_contact_s", c.evade_time_to_contact_s, 0.0, 100);
   c.retry_delay_s = n.getDouble("retry_delay_s", c.retry_delay_s, 0.001, 1e3);
   c.max_consecutive_failures =
@@ -84,6 +100,9 @@ void readMotion(const ConfigNode& n, MotionConfig& c, double max_speed_mps, doub
                "max_range_m",
                "max_cluster_extent_m",
                "min_cluster_points",
+               "fov_up_deg",
+               "fov_down_deg",
+               "fov_edge_deg",
                "association_gate_m",
                "velocity_window_s",
                "min_track_span_s",
@@ -107,6 +126,9 @@ void readMotion(const ConfigNode& n, MotionConfig& c, double max_speed_mps, doub
   c.max_range_m = n.getDouble("max_range_m", c.max_range_m, 0.1, 1e3);
   c.max_cluster_extent_m = n.getDouble("max_cluster_extent_m", c.max_cluster_extent_m, 0.01, 100);
   c.min_cluster_points = static_cast<int>(n.getInt("min_cluster_points", c.min_cluster_points, 1, 1000000));
+  c.fov_up_deg = n.getDouble("fov_up_deg", c.fov_up_deg, -90, 90);
+  c.fov_down_deg = n.getDouble("fov_down_deg", c.fov_down_deg, -90, 90);
+  c.fov_edge_deg = n.getDouble("fov_edge_deg", c.fov_edge_deg, 0, 90);
   c.association_gate_m = n.getDouble("association_gate_m", c.association_gate_m, 0.01, 100);
   c.velocity_window_s = n.getDouble("velocity_window_s", c.velocity_window_s, 0.01, 100);
   c.min_track_span_s = n.getDouble("min_track_span_s", c.min_track_span_s, 0.01, 100);

@@ -50,6 +50,11 @@ void MotionConfig::validate() const {
   if (!(std::isfinite(evade_distance_m) && evade_distance_m >= 0.0))
     throw std::invalid_argument("motion: evade_distance_m must be >= 0");
   if (min_cluster_points < 1) throw std::invalid_argument("motion: min_cluster_points must be >= 1");
+  if (!(std::isfinite(fov_up_deg) && std::isfinite(fov_down_deg) && fov_down_deg < fov_up_deg &&
+        fov_up_deg <= 90.0 && fov_down_deg >= -90.0))
+    throw std::invalid_argument("motion: need -90 <= fov_down_deg < fov_up_deg <= 90");
+  if (!(std::isfinite(fov_edge_deg) && fov_edge_deg >= 0.0))
+    throw std::invalid_argument("motion: fov_edge_deg must be >= 0");
   if (min_track_span_s > velocity_window_s)
     throw std::invalid_argument("motion: min_track_span_s must not exceed velocity_window_s");
   if (min_speed_mps >= max_speed_mps)
@@ -116,6 +121,17 @@ std::vector<Cluster> clusterPoints(const std::vector<Eigen::Vector3f>& points, c
       for (const Vec3& p : cells.at(k)) c.radius_m = std::max(c.radius_m, flatNorm(p - c.centroid));
     c.z_min = lo.z();
     c.z_max = hi.z();
+    double elev_min = 90.0, elev_max = -90.0;  // degrees, seen from the sensor
+    for (std::uint64_t k : members)
+      for (const Vec3& p : cells.at(k)) {
+        const double e = std::atan2(p.z() - sensor.z(), flatNorm(p - sensor)) * 180.0 / M_PI;
+        elev_min = std::min(elev_min, e);
+        elev_max = std::max(elev_max, e);
+      }
+    if (elev_max >= config.fov_up_deg - config.fov_edge_deg)
+      c.z_max = std::numeric_limits<double>::infinity();
+    if (elev_min <= config.fov_down_deg + config.fov_edge_deg)
+      c.z_min = -std::numeric_limits<double>::infinity();
     out.push_back(c);
   }
   return out;

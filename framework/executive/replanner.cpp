@@ -127,7 +127,14 @@ ReplanOutcome replanOnSnapshot(const PlannerRegistry& registry, const ReplannerC
       hop_from = start;
       start = *q;
     }
-  if (!snapshot->isFree(start, body) || !snapshot->isFree(request.goal, body)) body = config.body;
+  // Start or goal inside the margin: the widest of half the margin and the plain body that
+  // fits both (a path planned with the plain body may graze trunks all the way; half the margin
+  // keeps room for tracking errors wherever it can).
+  if (!snapshot->isFree(start, body) || !snapshot->isFree(request.goal, body)) {
+    const RobotBody half_body = inflated(config.body, 0.5 * config.safety_margin_m);
+    body = snapshot->isFree(start, half_body) && snapshot->isFree(request.goal, half_body) ? half_body
+                                                                                           : config.body;
+  }
   if (!snapshot->isFree(start, body)) {
     out.message = "start is occupied in the map";
     return out;
@@ -155,6 +162,7 @@ ReplanOutcome replanOnSnapshot(const PlannerRegistry& registry, const ReplannerC
     if (!out.solved) out.message = first_message + "; fallback " + out.message;
   }
   if (out.solved && hop_from) out.path.insert(out.path.begin(), *hop_from);
+  out.margin_m = body.radius_m - config.body.radius_m;
   return out;
 }
 

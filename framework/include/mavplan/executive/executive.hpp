@@ -46,6 +46,10 @@ struct ExecutiveConfig {
   double keep_flying_min_distance_m = 2.5;
   double fail_safe_distance_m = 0.2;  // mapped obstacle closer than this to the body: stop (< safety margin)
   double escape_speed_mps = 0.5;      // then back away from it at this speed until clear
+  // Speed toward the nearest mapped obstacle is capped so the vehicle could stop, braking at
+  // this deceleration, before it is fail_safe_distance_m away (0: no cap). Below the
+  // controller's limit: the vehicle's response lags its commands.
+  double clearance_brake_mps2 = 1.0;
   // A mapped obstacle closing in (faster than the vehicle's own speed explains) that would touch
   // within this time also triggers the fail-safe escape. 0 (default) disables: in 8 seeds of
   // forest_moving it did not reduce collisions (docs/fly/README.md).
@@ -69,6 +73,7 @@ struct ReplanOutcome {
   double planner_time_s = 0.0;  // wall time inside the planner
   double call_time_s = 0.0;     // wall time of the whole replanner call (set by the executive)
   std::string solved_by;        // the planner id that found `path`
+  double margin_m = 0.0;        // the safety margin the path was planned with (less near a tight start)
   std::string message;
 };
 using Replanner = std::function<ReplanOutcome(const ReplanRequest&, const ObstacleQueryPtr& snapshot)>;
@@ -145,6 +150,17 @@ struct WatchdogInput {
 };
 // Most severe first: fail-safe, stale odometry, stale clouds, planner timeout.
 WatchdogVerdict checkWatchdog(const WatchdogInput& input, const ExecutiveConfig& config);
+
+// The fastest a vehicle at p may head toward `next` and still stop, braking at brake_mps2,
+// before the nearest obstacle in `mapped` is fail_safe_distance_m from `body` (infinity: no
+// cap). Only the speed toward that obstacle counts, along the heading to `next` or along the
+// vehicle's velocity, whichever is more toward it (a turning vehicle lags its commands):
+// flying past or away from it is not capped; floor 0.2 m/s. A path planned with the margin
+// rarely needs it; a vehicle that had to plan from inside the margin, or drifts in a turn,
+// does (without it, such vehicles braked too late and touched trunks).
+double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& mapped, const RobotBody& body,
+                         double fail_safe_distance_m, double brake_mps2,
+                         const Vec3& velocity_mps = Vec3::Zero());
 
 class Executive {
  public:

@@ -32,6 +32,13 @@ struct MotionConfig {
   double max_range_m = 15.0;          // points further from the sensor are ignored
   double max_cluster_extent_m = 2.0;  // wider clusters (walls, merged trunks) are static
   int min_cluster_points = 3;         // fewer: noise
+  // The lidar's vertical field of view (VLP-16: +-15 deg). A cluster reaching within
+  // fov_edge_deg of its top (bottom) edge may go on above (below) what the lidar sees: its
+  // height is then unbounded that way (a vehicle planned to pass over a pole's seen top, 1.3 m
+  // below its real one, touched it).
+  double fov_up_deg = 15.0;
+  double fov_down_deg = -15.0;
+  double fov_edge_deg = 2.5;          // about one ring spacing plus a margin
   double association_gate_m = 1.0;    // a cluster joins the nearest predicted track within this
   double velocity_window_s = 0.6;     // centroid history used for the velocity fit
   double min_track_span_s = 0.3;      // history needed before a velocity is trusted
@@ -65,8 +72,8 @@ struct MotionConfig {
 
 struct Cluster {
   Vec3 centroid = Vec3::Zero();
-  double radius_m = 0.0;  // horizontal, centroid to the furthest point
-  double z_min = 0.0, z_max = 0.0;
+  double radius_m = 0.0;            // horizontal, centroid to the furthest point
+  double z_min = 0.0, z_max = 0.0;  // +-infinity: it reaches the edge of the lidar's view
   std::size_t points = 0;
 };
 

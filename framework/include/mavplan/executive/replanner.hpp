@@ -22,7 +22,7 @@ struct ReplannerConfig {
   // replans off it: 1 m = body (0.3) + safety margin (0.3) + tracking slack (a 0.5 m floor let
   // a dive to it end 0.3 m up, touching the ground, in one of 20 forest_moving flights).
   double min_altitude_m = 1.0;
-  double max_altitude_m = 1e9;   // and ceiling
+  double max_altitude_m = 1e9;  // and ceiling
   // Tried when planner_id fails (empty: none). Same body, same volume.
   std::string fallback_planner_id = "rrtconnect";
   // With a fallback: planner_id gets this much of time_limit_s and the fallback the rest, so a
