@@ -308,9 +308,6 @@ TEST(BrakingSpeedLimit, CapsOnlyTheApproachToTheNearestObstacle) {
   EXPECT_TRUE(std::isinf(brakingSpeedLimit(p, p + Vec3(0, 1, 0), *world, body, 0.2, 1.0)));   // along it
   EXPECT_TRUE(std::isinf(brakingSpeedLimit(p, p + Vec3(-1, 0, 0), *world, body, 0.2, 1.0)));  // away
   EXPECT_TRUE(std::isinf(brakingSpeedLimit(p, p + Vec3(1, 0, 0), *world, body, 0.2, 0.0)));   // off
-  // Heading along the wall but still moving toward it (a turn): the velocity counts.
-  EXPECT_NEAR(brakingSpeedLimit(p, p + Vec3(0, 1, 0), *world, body, 0.2, 1.0, Vec3(1.0, 0, 0)), toward, 1e-6);
-  EXPECT_TRUE(std::isinf(brakingSpeedLimit(p, p + Vec3(0, 1, 0), *world, body, 0.2, 1.0, Vec3(-1.0, 0, 0))));
   // At the fail-safe distance: the creeping floor.
   EXPECT_NEAR(brakingSpeedLimit(Vec3(1.3, 0, 2), Vec3(2.3, 0, 2), *world, body, 0.2, 1.0), 0.2, 1e-9);
   // Further out, more room, a higher cap.

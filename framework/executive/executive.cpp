@@ -146,16 +146,15 @@ WatchdogVerdict checkWatchdog(const WatchdogInput& in, const ExecutiveConfig& co
 }
 
 double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& mapped, const RobotBody& body,
-                         double fail_safe_distance_m, double brake_mps2, const Vec3& velocity_mps) {
+                         double fail_safe_distance_m, double brake_mps2) {
   const auto nearest = mapped.nearestObstacle(p);
   const Vec3 heading = next - p;
   if (!(brake_mps2 > 0.0) || !nearest || heading.norm() < 1e-6 || (nearest->point - p).norm() < 1e-6)
     return std::numeric_limits<double>::infinity();
-  const Vec3 to_obstacle = (nearest->point - p).normalized();
-  // The commanded heading, or where the vehicle is actually going if that is more toward the
-  // obstacle (in a turn the vehicle lags its commands).
-  double toward = heading.normalized().dot(to_obstacle);
-  if (velocity_mps.norm() > 1e-3) toward = std::max(toward, velocity_mps.normalized().dot(to_obstacle));
+  // The commanded heading only. Capping by the vehicle's own velocity as well (it lags its
+  // commands in turns) slows it beside movers' mapped points too, in their way: the one sweep
+  // that tried it had movers hit 2 of its first 3 flights (docs/fly/README.md).
+  const double toward = heading.normalized().dot((nearest->point - p).normalized());
   if (toward <= 0.0) return std::numeric_limits<double>::infinity();
   const double room = std::max(0.0, mapped.clearance(p, body) - fail_safe_distance_m);
   // The floor lets a vehicle at the fail-safe distance still creep along its path.
@@ -445,18 +444,16 @@ struct Executive::Impl {
   }
 
   // ---------------------------------------------------------------- estimator thread
-  void publishTarget(bool hold, const Vec3* p = nullptr, const ObstacleQuery* mapped = nullptr,
-                     const Vec3& velocity = Vec3::Zero()) {
+  void publishTarget(bool hold, const Vec3* p = nullptr, const ObstacleQuery* mapped = nullptr) {
     CommandTarget t;
     if (p)
       t.speed_limit_mps =
           estimator->speedLimit(*p, config.controller.max_speed_mps, config.controller.max_accel_mps2);
     t.next = estimator->next();
     if (p && mapped && t.next && config.clearance_brake_mps2 > 0.0)
-      t.speed_limit_mps =
-          std::min(t.speed_limit_mps,
-                   brakingSpeedLimit(*p, *t.next, *mapped, config.estimator.body, config.fail_safe_distance_m,
-                                     config.clearance_brake_mps2, velocity));
+      t.speed_limit_mps = std::min(
+          t.speed_limit_mps, brakingSpeedLimit(*p, *t.next, *mapped, config.estimator.body,
+                                               config.fail_safe_distance_m, config.clearance_brake_mps2));
     t.final_target = estimator->nextIsFinal();
     t.hold = hold || !t.next;
     std::lock_guard<std::mutex> lock(target_mutex);
@@ -756,7 +753,7 @@ struct Executive::Impl {
         hold = hold || !(config.keep_flying_while_replanning &&
                          update.conflict_distance_m > config.keep_flying_min_distance_m);
       if (s == ExecState::Replanning && !config.keep_flying_while_replanning) hold = true;
-      publishTarget(hold, &p, mapped.get(), odom->velocity_mps);
+      publishTarget(hold, &p, mapped.get());
 
       if (progress && now >= next_progress) {
         next_progress = now + 1.0;

@@ -153,14 +153,11 @@ WatchdogVerdict checkWatchdog(const WatchdogInput& input, const ExecutiveConfig&
 
 // The fastest a vehicle at p may head toward `next` and still stop, braking at brake_mps2,
 // before the nearest obstacle in `mapped` is fail_safe_distance_m from `body` (infinity: no
-// cap). Only the speed toward that obstacle counts, along the heading to `next` or along the
-// vehicle's velocity, whichever is more toward it (a turning vehicle lags its commands):
-// flying past or away from it is not capped; floor 0.2 m/s. A path planned with the margin
-// rarely needs it; a vehicle that had to plan from inside the margin, or drifts in a turn,
-// does (without it, such vehicles braked too late and touched trunks).
+// cap). Only the heading's component toward that obstacle counts: flying past or away from it
+// is not capped; floor 0.2 m/s. A path planned with the margin rarely needs it; a vehicle that
+// had to plan from inside the margin, or drifts, does.
 double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& mapped, const RobotBody& body,
-                         double fail_safe_distance_m, double brake_mps2,
-                         const Vec3& velocity_mps = Vec3::Zero());
+                         double fail_safe_distance_m, double brake_mps2);
 
 class Executive {
  public:
