@@ -60,6 +60,17 @@ MovingObstacle mover(const Vec3& c, const Vec3& v, double radius = 0.5) {
   return m;
 }
 
+// Predictions at 1 m/s with a fixed +-0.5 s window, 6 s ahead: easy to reason about.
+MotionConfig fixedWindow() {
+  MotionConfig c = config();
+  c.planning_speed_mps = 1.0;
+  c.early_slack_s = 0.5;
+  c.late_slack_s = 0.5;
+  c.slack_growth = 0.0;
+  c.prediction_horizon_s = 6.0;
+  return c;
+}
+
 }  // namespace
 
 TEST(MotionTracker, ClustersCompactObjectsAndDropsGroundAndWalls) {
@@ -154,12 +165,7 @@ TEST(MotionTracker, SegmentDistances) {
 }
 
 TEST(MotionTracker, PredictionBlocksWhereTheMoverWillBeWhenTheVehicleArrives) {
-  MotionConfig c = config();
-  c.planning_speed_mps = 1.0;
-  c.early_slack_s = 0.5;
-  c.late_slack_s = 0.5;
-  c.slack_growth = 0.0;
-  c.prediction_horizon_s = 6.0;
+  const MotionConfig c = fixedWindow();
   // A mover 4 m ahead, 2 m to the side, crossing the path at 1 m/s.
   const auto base = std::make_shared<HalfPlaneQuery>();
   const auto q = predictMovers(base, {mover(Vec3(4, -2, 2), Vec3(0, 1, 0))}, Vec3(0, 0, 2), 0.0, c);
@@ -177,12 +183,7 @@ TEST(MotionTracker, PredictionBlocksWhereTheMoverWillBeWhenTheVehicleArrives) {
 }
 
 TEST(MotionTracker, SegmentsAreTimedAlongTheirLength) {
-  MotionConfig c = config();
-  c.planning_speed_mps = 1.0;
-  c.early_slack_s = 0.5;
-  c.late_slack_s = 0.5;
-  c.slack_growth = 0.0;
-  c.prediction_horizon_s = 6.0;
+  const MotionConfig c = fixedWindow();
   const auto base = std::make_shared<HalfPlaneQuery>();
   const RobotBody body = RobotBody::sphere(0.1);
   const Vec3 o(0, 0, 2), end(5, 0, 2);
