@@ -336,10 +336,14 @@ TEST(Executive, BadConfigIsRefused) {
   auto world = std::make_shared<FclWorld>();
   ExecutiveConfig c = config();
   c.odometry_rate_hz = 0;
-  EXPECT_THROW(
-      Executive(std::make_shared<FakeDrone>(1.0), std::make_shared<FakeMap>(world), {{0, 0, 1}, {1, 0, 1}}, c,
-                [](const ReplanRequest& r, const auto&) { return detour(r); }),
-      std::invalid_argument);
+  auto make = [&](const ExecutiveConfig& bad) {
+    Executive(std::make_shared<FakeDrone>(1.0), std::make_shared<FakeMap>(world), {{0, 0, 1}, {1, 0, 1}}, bad,
+              [](const ReplanRequest& r, const auto&) { return detour(r); });
+  };
+  EXPECT_THROW(make(c), std::invalid_argument);
+  c = config();
+  c.clearance_brake_mps2 = -1.0;
+  EXPECT_THROW(make(c), std::invalid_argument);
 }
 
 }  // namespace

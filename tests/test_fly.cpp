@@ -113,6 +113,16 @@ TEST(Fly, AMovingObstacleCrossesThePathMotionAware) {
   } catch (const mavplan::Error& e) {
     EXPECT_NE(std::string(e.what()).find("voxel_m"), std::string::npos) << e.what();
   }
+  // The retired symmetric window and an inverted field of view are named too.
+  for (const auto& [key, text] : {std::pair<std::string, std::string>{"time_window_s", "time_window_s: 1.0"},
+                                  {"fov_down_deg", "fov_down_deg: 20"}}) {
+    try {
+      loadMission(shortMission(false, true, "motion: {enabled: true, " + text + "}\n"));
+      FAIL() << "accepted " << text;
+    } catch (const mavplan::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Fly, BadMissionFilesNameTheProblem) {

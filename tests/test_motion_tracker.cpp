@@ -254,4 +254,10 @@ TEST(MotionTracker, RejectsBadConfig) {
   c = config();
   c.slack_growth = 1.0;
   EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = config();
+  c.fov_down_deg = 20.0;  // above fov_up_deg
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = config();
+  c.plan_margin_m = -0.1;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
 }
