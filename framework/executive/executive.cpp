@@ -484,11 +484,9 @@ struct Executive::Impl {
 
   // What blocks the conflicting stretch: the map itself, or only a mover's prediction.
   std::string conflictCause(const EstimatorUpdate& u, const ObstacleQuery& mapped) const {
-    RobotBody body = config.estimator.body;
-    if (!u.conflict_plain_body) {
-      body.radius_m += config.estimator.safety_margin_m;
-      body.size_m += Vec3::Constant(2.0 * config.estimator.safety_margin_m);
-    }
+    const RobotBody body = u.conflict_plain_body
+                               ? config.estimator.body
+                               : inflated(config.estimator.body, config.estimator.safety_margin_m);
     const Vec3& c = u.conflict_to;
     char at[64];
     std::snprintf(at, sizeof at, " at %.2f %.2f %.2f", c.x(), c.y(), c.z());

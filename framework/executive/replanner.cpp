@@ -17,15 +17,6 @@
 namespace mavplan::executive {
 
 namespace {
-RobotBody inflated(const RobotBody& body, double margin_m) {
-  RobotBody b = body;
-  b.radius_m += margin_m;
-  b.size_m += Vec3::Constant(2.0 * margin_m);
-  return b;
-}
-}  // namespace
-
-namespace {
 // One planner run start -> goal with `body`; the rest of the request (bounds, target) as given.
 ReplanOutcome planOnce(const PlannerRegistry& registry, const std::string& id, double time_limit_s,
                        const ReplanRequest& request, const Vec3& start_p, const Vec3& goal_p,

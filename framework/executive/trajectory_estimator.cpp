@@ -18,14 +18,14 @@ void requirePositive(double value, const char* name) {
                                 std::to_string(value));
 }
 
+}  // namespace
+
 RobotBody inflated(const RobotBody& body, double margin_m) {
   RobotBody b = body;
   b.radius_m += margin_m;
   b.size_m += Vec3::Constant(2.0 * margin_m);
   return b;
 }
-
-}  // namespace
 
 void EstimatorConfig::validate() const {
   requirePositive(split_distance_m, "split_distance_m");
