@@ -113,32 +113,24 @@ mavplan::ParamSpec param(const char* name, const char* default_value, const char
   return spec;
 }
 
-mavplan::PluginManifest makeManifest() {
-  mavplan::PluginClass cls;
-  cls.kind = mavplan::PluginKind::Sampler;
-  cls.type = "example::GaussianSampler";
-  cls.description = "Gaussian samples around the target trajectory (+ a share of uniform draws)";
-  // The framework validates configured values against these (type, range) before the factory runs.
-  cls.params = {
-      param("stddev_m", "1.0", "m", 0.001, 1e4,
-            "standard deviation of the offset from the trajectory, per axis"),
-      param("uniform_probability", "0.1", "", 0.0, 1.0,
-            "share of draws uniform over the bounds (keeps planners probabilistically complete)"),
-  };
-  // Called once per query; the allocator it returns is called for every sampler the planner makes.
-  cls.make_sampler = [](const mavplan::ParamValues& values, const mavplan::PlanningContext& context) {
-    return mavplan::StateSamplerAllocatorFn(
-        [tube =
-             makeTube(values, context)](const ompl::base::StateSpace* space) -> ompl::base::StateSamplerPtr {
-          return std::make_shared<GaussianSampler>(space, tube);
-        });
-  };
-  mavplan::PluginManifest manifest;
-  manifest.library = "Example: Gaussian trajectory sampler";
-  manifest.classes.push_back(std::move(cls));
-  return manifest;
-}
+// The framework validates configured values against the params (type, range) before the
+// factory runs; the factory is called once per query, and the allocator it returns for every
+// sampler the planner makes.
+MAVPLAN_PLUGIN(
+    "Example: Gaussian trajectory sampler",
+    mavplan::samplerClass(
+        "example::GaussianSampler",
+        "Gaussian samples around the target trajectory (+ a share of uniform draws)",
+        {
+            param("stddev_m", "1.0", "m", 0.001, 1e4,
+                  "standard deviation of the offset from the trajectory, per axis"),
+            param("uniform_probability", "0.1", "", 0.0, 1.0,
+                  "share of draws uniform over the bounds (keeps planners probabilistically complete)"),
+        },
+        [](const mavplan::ParamValues& values, const mavplan::PlanningContext& context) {
+          return mavplan::StateSamplerAllocatorFn(
+              [tube = makeTube(values, context)](const ompl::base::StateSpace* space)
+                  -> ompl::base::StateSamplerPtr { return std::make_shared<GaussianSampler>(space, tube); });
+        }))
 
 }  // namespace example
-
-MAVPLAN_DECLARE_PLUGIN(example::makeManifest)

@@ -93,30 +93,20 @@ std::vector<ParamSpec> params() {
   };
 }
 
-PluginManifest makeManifest() {
-  PluginClass cls;
-  cls.kind = PluginKind::Map;
-  cls.type = "mavplan::OctoMapMap";
-  cls.description = "OctoMap OcTree with probabilistic ray insertion, checked through FCL";
-  cls.params = params();
-  cls.make_map = [](const ParamValues& v) -> std::unique_ptr<ObstacleMap> {
-    OctoParams p;
-    p.resolution_m = v.getDouble("resolution_m");
-    p.max_range_m = v.getDouble("max_range_m");
-    p.prob_hit = v.getDouble("prob_hit");
-    p.prob_miss = v.getDouble("prob_miss");
-    p.clamp_min = v.getDouble("clamp_min");
-    p.clamp_max = v.getDouble("clamp_max");
-    return std::make_unique<OctoMapMap>(p);
-  };
-  PluginManifest manifest;
-  manifest.library = "OctoMap map";
-  manifest.classes.push_back(std::move(cls));
-  return manifest;
-}
-
 }  // namespace
 
-}  // namespace mavplan
+// Inside the namespace so the factory names its types plainly (the entry points are extern "C").
+MAVPLAN_PLUGIN("OctoMap map", mapClass("mavplan::OctoMapMap",
+                                       "OctoMap OcTree with probabilistic ray insertion, checked through FCL",
+                                       params(), [](const ParamValues& v) -> std::unique_ptr<ObstacleMap> {
+                                         OctoParams p;
+                                         p.resolution_m = v.getDouble("resolution_m");
+                                         p.max_range_m = v.getDouble("max_range_m");
+                                         p.prob_hit = v.getDouble("prob_hit");
+                                         p.prob_miss = v.getDouble("prob_miss");
+                                         p.clamp_min = v.getDouble("clamp_min");
+                                         p.clamp_max = v.getDouble("clamp_max");
+                                         return std::make_unique<OctoMapMap>(p);
+                                       }))
 
-MAVPLAN_DECLARE_PLUGIN(mavplan::makeManifest)
+}  // namespace mavplan

@@ -397,31 +397,22 @@ std::vector<ParamSpec> params() {
   };
 }
 
-PluginManifest makeManifest() {
-  PluginClass cls;
-  cls.kind = PluginKind::Map;
-  cls.type = "mavplan::RingBufferMap";
-  cls.description = "Dense 3D circular voxel buffer around the vehicle with ray-cast free-space clearing";
-  cls.params = params();
-  cls.make_map = [](const ParamValues& v) -> std::unique_ptr<ObstacleMap> {
-    RingParams p;
-    p.resolution_m = v.getDouble("resolution_m");
-    p.size_voxels = static_cast<int>(v.getInt("size_voxels"));
-    p.prob_hit = v.getDouble("prob_hit");
-    p.prob_miss = v.getDouble("prob_miss");
-    p.clamp_min = v.getDouble("clamp_min");
-    p.clamp_max = v.getDouble("clamp_max");
-    p.clear_free_space = v.getBool("clear_free_space");
-    return std::make_unique<RingBufferMap>(p);
-  };
-  PluginManifest manifest;
-  manifest.library = "Ring-buffer voxel map";
-  manifest.classes.push_back(std::move(cls));
-  return manifest;
-}
-
 }  // namespace
 
-}  // namespace mavplan
+// Inside the namespace so the factory names its types plainly (the entry points are extern "C").
+MAVPLAN_PLUGIN("Ring-buffer voxel map",
+               mapClass("mavplan::RingBufferMap",
+                        "Dense 3D circular voxel buffer around the vehicle with ray-cast free-space clearing",
+                        params(), [](const ParamValues& v) -> std::unique_ptr<ObstacleMap> {
+                          RingParams p;
+                          p.resolution_m = v.getDouble("resolution_m");
+                          p.size_voxels = static_cast<int>(v.getInt("size_voxels"));
+                          p.prob_hit = v.getDouble("prob_hit");
+                          p.prob_miss = v.getDouble("prob_miss");
+                          p.clamp_min = v.getDouble("clamp_min");
+                          p.clamp_max = v.getDouble("clamp_max");
+                          p.clear_free_space = v.getBool("clear_free_space");
+                          return std::make_unique<RingBufferMap>(p);
+                        }))
 
-MAVPLAN_DECLARE_PLUGIN(mavplan::makeManifest)
+}  // namespace mavplan

@@ -188,23 +188,15 @@ std::vector<ParamSpec> params() {
   };
 }
 
-PluginManifest makeManifest() {
-  PluginClass cls;
-  cls.kind = PluginKind::Map;
-  cls.type = "mavplan::RTreeMap";
-  cls.description = "The paper's instance map: an R-tree of the occupied voxels of the latest cloud";
-  cls.params = params();
-  cls.make_map = [](const ParamValues& values) -> std::unique_ptr<ObstacleMap> {
-    return std::make_unique<RTreeMap>(values.getDouble("resolution_m"), values.getBool("bulk_load"));
-  };
-  PluginManifest manifest;
-  manifest.library = "R-tree instance map";
-  manifest.classes.push_back(std::move(cls));
-  return manifest;
-}
-
 }  // namespace
 
-}  // namespace mavplan
+// Inside the namespace so the factory names its types plainly (the entry points are extern "C").
+MAVPLAN_PLUGIN("R-tree instance map",
+               mapClass("mavplan::RTreeMap",
+                        "The paper's instance map: an R-tree of the occupied voxels of the latest cloud",
+                        params(), [](const ParamValues& values) -> std::unique_ptr<ObstacleMap> {
+                          return std::make_unique<RTreeMap>(values.getDouble("resolution_m"),
+                                                            values.getBool("bulk_load"));
+                        }))
 
-MAVPLAN_DECLARE_PLUGIN(mavplan::makeManifest)
+}  // namespace mavplan

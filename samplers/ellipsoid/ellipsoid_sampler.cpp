@@ -157,27 +157,18 @@ std::shared_ptr<const mavplan::EllipsoidSamplerRegions> makeRegions(const mavpla
   return r;
 }
 
-mavplan::PluginManifest makeManifest() {
-  mavplan::PluginClass cls;
-  cls.kind = mavplan::PluginKind::Sampler;
-  cls.type = "mavplan::EllipsoidSampler";
-  cls.description =
-      "Improved RRT* sampling: uniform in the start-goal ellipsoid (+ a ball around a start near "
-      "obstacles, + a share of whole-space draws)";
-  cls.params = params();
-  cls.make_sampler = [](const mavplan::ParamValues& values, const mavplan::PlanningContext& context) {
-    return mavplan::StateSamplerAllocatorFn(
-        [regions = makeRegions(values, context)](const ompl::base::StateSpace* space) {
-          return std::static_pointer_cast<ompl::base::StateSampler>(
-              std::make_shared<mavplan::EllipsoidSampler>(space, regions));
-        });
-  };
-  mavplan::PluginManifest manifest;
-  manifest.library = "Ellipsoid state sampler (improved RRT*)";
-  manifest.classes.push_back(std::move(cls));
-  return manifest;
-}
-
 }  // namespace
 
-MAVPLAN_DECLARE_PLUGIN(makeManifest)
+MAVPLAN_PLUGIN(
+    "Ellipsoid state sampler (improved RRT*)",
+    mavplan::samplerClass(
+        "mavplan::EllipsoidSampler",
+        "Improved RRT* sampling: uniform in the start-goal ellipsoid (+ a ball around a start near "
+        "obstacles, + a share of whole-space draws)",
+        params(), [](const mavplan::ParamValues& values, const mavplan::PlanningContext& context) {
+          return mavplan::StateSamplerAllocatorFn(
+              [regions = makeRegions(values, context)](const ompl::base::StateSpace* space) {
+                return std::static_pointer_cast<ompl::base::StateSampler>(
+                    std::make_shared<mavplan::EllipsoidSampler>(space, regions));
+              });
+        }))

@@ -22,25 +22,7 @@ void UniformSampler::sampleGaussian(ompl::base::State* state, const ompl::base::
 
 }  // namespace mavplan
 
-namespace {
-
-mavplan::PluginManifest makeManifest() {
-  mavplan::PluginClass cls;
-  cls.kind = mavplan::PluginKind::Sampler;
-  cls.type = "mavplan::UniformSampler";
-  cls.description = "Uniform over the state space bounds (OMPL's default sampler); the baseline";
-  cls.make_sampler = [](const mavplan::ParamValues&, const mavplan::PlanningContext&) {
-    return mavplan::StateSamplerAllocatorFn([](const ompl::base::StateSpace* space) {
-      return std::static_pointer_cast<ompl::base::StateSampler>(
-          std::make_shared<mavplan::UniformSampler>(space));
-    });
-  };
-  mavplan::PluginManifest manifest;
-  manifest.library = "Uniform state sampler";
-  manifest.classes.push_back(std::move(cls));
-  return manifest;
-}
-
-}  // namespace
-
-MAVPLAN_DECLARE_PLUGIN(makeManifest)
+MAVPLAN_PLUGIN("Uniform state sampler",
+               mavplan::samplerClass<mavplan::UniformSampler>(
+                   "mavplan::UniformSampler",
+                   "Uniform over the state space bounds (OMPL's default sampler); the baseline"))

@@ -2,7 +2,12 @@
 // What a plugin library offers, declared by the library itself (the binary is its own
 // manifest, as in tesseract's loader), so no separate description file can drift.
 //
-// A plugin library defines a function returning its PluginManifest and names it once:
+// A plugin library declares what it offers in one statement:
+//
+//   MAVPLAN_PLUGIN("lattice A*", mavplan::plannerClass<mavplan::AStar>("mavplan::AStar", "A* over ..."))
+//
+// (one class helper per kind below; several classes are separated by commas). A library that
+// builds its class list in code defines a function returning its PluginManifest instead:
 //
 //   static mavplan::PluginManifest makeManifest() { ... }
 //   MAVPLAN_DECLARE_PLUGIN(makeManifest)
@@ -21,6 +26,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 // OMPL's version as "major.minor.patch", from the numeric macros of <ompl/config.h>: some
@@ -75,6 +82,78 @@ struct PluginManifest {
   std::vector<PluginClass> classes;
 };
 
+// ---- One-line class declarations, one per kind (used inside MAVPLAN_PLUGIN).
+
+namespace detail {
+inline PluginClass pluginClass(PluginKind kind, std::string type, std::string description,
+                               std::vector<ParamSpec> params = {}) {
+  PluginClass c;
+  c.kind = kind;
+  c.type = std::move(type);
+  c.description = std::move(description);
+  c.params = std::move(params);
+  return c;
+}
+}  // namespace detail
+
+// A planner type P, built as P(si, context), or P(si) when it takes no context. Its parameters
+// are the ones it declares through OMPL's ParamSet (declareParam), read from an instance.
+template <class P>
+PluginClass plannerClass(std::string type, std::string description) {
+  PluginClass c = detail::pluginClass(PluginKind::Planner, std::move(type), std::move(description));
+  c.make_planner = [](const std::shared_ptr<ompl::base::SpaceInformation>& si,
+                      const PlanningContext& context) -> std::shared_ptr<ompl::base::Planner> {
+    if constexpr (std::is_constructible_v<P, const std::shared_ptr<ompl::base::SpaceInformation>&,
+                                          const PlanningContext&>)
+      return std::make_shared<P>(si, context);
+    else
+      return std::make_shared<P>(si);
+  };
+  return c;
+}
+
+// A sampler: `make` is called once per query with the validated params and returns the
+// allocator the planner calls for each sampler it needs.
+inline PluginClass samplerClass(std::string type, std::string description, std::vector<ParamSpec> params,
+                                SamplerFactory make) {
+  PluginClass c =
+      detail::pluginClass(PluginKind::Sampler, std::move(type), std::move(description), std::move(params));
+  c.make_sampler = std::move(make);
+  return c;
+}
+
+// A sampler type S without parameters, built as S(space).
+template <class S>
+PluginClass samplerClass(std::string type, std::string description) {
+  return samplerClass(
+      std::move(type), std::move(description), {}, [](const ParamValues&, const PlanningContext&) {
+        return StateSamplerAllocatorFn(
+            [](const ompl::base::StateSpace* space) -> std::shared_ptr<ompl::base::StateSampler> {
+              return std::make_shared<S>(space);
+            });
+      });
+}
+
+// A map: `make` builds one from the validated params.
+inline PluginClass mapClass(std::string type, std::string description, std::vector<ParamSpec> params,
+                            MapFactory make) {
+  PluginClass c =
+      detail::pluginClass(PluginKind::Map, std::move(type), std::move(description), std::move(params));
+  c.make_map = std::move(make);
+  return c;
+}
+
+// A drone type D, built as D(params).
+template <class D>
+PluginClass droneClass(std::string type, std::string description, std::vector<ParamSpec> params) {
+  PluginClass c =
+      detail::pluginClass(PluginKind::Drone, std::move(type), std::move(description), std::move(params));
+  c.make_drone = [](const ParamValues& values) -> std::unique_ptr<DroneInterface> {
+    return std::make_unique<D>(values);
+  };
+  return c;
+}
+
 }  // namespace mavplan
 
 extern "C" {
@@ -99,3 +178,10 @@ struct mavplan_plugin_abi_info {
     static const ::mavplan::PluginManifest manifest = make_manifest_function();                     \
     return &manifest;                                                                               \
   }
+
+// The whole declaration of a plugin library: its human name and its classes (helpers above).
+#define MAVPLAN_PLUGIN(library_name, ...)                                                             \
+  static ::mavplan::PluginManifest mavplan_detail_make_manifest() {                                   \
+    return ::mavplan::PluginManifest{library_name, std::vector<::mavplan::PluginClass>{__VA_ARGS__}}; \
+  }                                                                                                   \
+  MAVPLAN_DECLARE_PLUGIN(mavplan_detail_make_manifest)
