@@ -70,6 +70,10 @@ add_subdirectory(framework)
 add_subdirectory(planners)
 add_subdirectory(samplers)
 add_subdirectory(plugins)
+# What the main job (tools/run.sh: `mavplan fly`) needs: the CLI and the stock plugins, not
+# the tests and examples (a third of the build's targets and most of its time).
+get_property(MAVPLAN_STOCK_PLUGINS GLOBAL PROPERTY MAVPLAN_PLUGIN_TARGETS)
+add_custom_target(mavplan_runtime DEPENDS mavplan ${MAVPLAN_STOCK_PLUGINS})
 add_subdirectory(examples)
 include(cmake/MavplanPackage.cmake)  # install rules + the CMake package (after every target)
 

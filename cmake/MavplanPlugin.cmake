@@ -41,4 +41,6 @@ function(mavplan_add_plugin name)
   if(NOT ARG_NO_INSTALL)
     install(TARGETS ${name} LIBRARY DESTINATION ${ARG_INSTALL_DESTINATION})
   endif()
+  # Every plugin so far, in order: the mavplan build takes the stock ones for mavplan_runtime.
+  set_property(GLOBAL APPEND PROPERTY MAVPLAN_PLUGIN_TARGETS ${name})
 endfunction()

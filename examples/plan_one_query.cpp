@@ -7,6 +7,8 @@
 //   cmake -S examples -B build-example -DCMAKE_PREFIX_PATH=$HOME/mavplan && cmake --build build-example
 // The installed build uses the installed registry (<prefix>/share/mavplan/config/planners.yaml).
 #include <mavplan/planning.hpp>
+#include <mavplan/registry.hpp>
+#include <mavplan/world_loader.hpp>
 
 #include <ompl/util/Console.h>
 

@@ -7,7 +7,9 @@ add_library(mavplan_framework SHARED
   src/drone.cpp
   src/bspline.cpp
   src/geometry.cpp
-  src/path_processing.cpp
+  src/smoothing.cpp
+  src/path_metrics.cpp
+  src/solve.cpp
   src/ompl_collision.cpp
   src/params.cpp
   src/planning.cpp

@@ -4,7 +4,9 @@
 #include <mavplan/ompl_collision.hpp>
 #include <mavplan/planner_report.hpp>
 #include <mavplan/planning.hpp>
+#include <mavplan/registry.hpp>
 #include <mavplan/world.hpp>
+#include <mavplan/world_loader.hpp>
 
 #include <ompl/base/Planner.h>
 #include <ompl/base/PlannerData.h>

@@ -4,7 +4,9 @@
 // from it. The sampler's RNG is OMPL's (unseeded here), so statistical checks use +-5 sigma.
 #include <mavplan/planning.hpp>
 #include <mavplan/plugin_loader.hpp>
+#include <mavplan/registry.hpp>
 #include <mavplan/world.hpp>
+#include <mavplan/world_loader.hpp>
 
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Console.h>

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <mavplan/errors.hpp>
 #include <mavplan/executive/trajectory_estimator.hpp>
-#include <mavplan/path_processing.hpp>
+#include <mavplan/path_metrics.hpp>
 #include <mavplan/world.hpp>
 
 namespace {

@@ -4,9 +4,11 @@
 // with the analytic oracle every millimetre, including the fallback chain), and the metrics.
 #include <mavplan/bspline.hpp>
 #include <mavplan/ompl_collision.hpp>
-#include <mavplan/path_processing.hpp>
+#include <mavplan/path_metrics.hpp>
 #include <mavplan/planning.hpp>
+#include <mavplan/registry.hpp>
 #include <mavplan/world.hpp>
+#include <mavplan/world_loader.hpp>
 
 #include <ompl/util/Console.h>
 

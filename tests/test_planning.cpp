@@ -1,10 +1,13 @@
 // Planning queries end to end: every stock planner solves the example worlds with paths that an
 // independent analytic checker finds collision-free; bad queries fail clearly.
 #include <mavplan/planning.hpp>
+#include <mavplan/registry.hpp>
+#include <mavplan/world_loader.hpp>
 
 #include <ompl/util/Console.h>
 
 #include "analytic_world.hpp"
+#include "stock_registry.hpp"
 #include "test_helpers.hpp"
 
 using namespace mavplan;
@@ -14,13 +17,7 @@ using mavplan::test::writeTestFile;
 
 namespace {
 
-const PlannerRegistry& registry() {
-  static const PlannerRegistry r = [] {
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    return PlannerRegistry::fromFile(sourceConfig("planners.yaml"));
-  }();
-  return r;
-}
+const PlannerRegistry& registry() { return mavplan::test::stockRegistry(); }
 
 // Planners that stop at their first solution get a generous limit (sanitizer builds run A*
 // ~20x slower); anytime instances would use all of it, so they get a short one.

@@ -8,9 +8,11 @@
 //    tree vertices and solution waypoints kept beyond fail_safe of obstacles far more often than
 //    plain RRT*'s, refine_time_s improving the solution, composition with the ellipsoid sampler.
 #include <mavplan/ompl_collision.hpp>
-#include <mavplan/path_processing.hpp>
+#include <mavplan/path_metrics.hpp>
 #include <mavplan/planning.hpp>
+#include <mavplan/registry.hpp>
 #include <mavplan/world.hpp>
+#include <mavplan/world_loader.hpp>
 
 #include <ompl/base/Planner.h>
 #include <ompl/base/PlannerData.h>

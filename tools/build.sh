@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# Configures and builds mavplan. Usage: tools/build.sh [release|asan|tsan]  (default release)
+# Configures and builds mavplan. Usage: tools/build.sh [release|asan|tsan] [TARGET...]
+# (default release, every target; tools/run.sh builds only mavplan_runtime: the CLI and plugins).
 # Build trees: build/ (release), build-asan/, build-tsan/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=${1:-release}
+shift || true
+targets=()
+for t in "$@"; do targets+=(--target "$t"); done
 case "$preset" in
   release) dir=build; flags=(-DCMAKE_BUILD_TYPE=Release) ;;
   asan) dir=build-asan; flags=(-DCMAKE_BUILD_TYPE=Debug -DMAVPLAN_SANITIZE=address) ;;
@@ -16,5 +20,5 @@ if [ ! -f "$dir/CMakeCache.txt" ]; then
   cmake -S . -B "$dir" "${generator[@]}" "${flags[@]}"
 fi
 start=$(date +%s)
-cmake --build "$dir" -j "$(nproc)"
-echo "build ($preset): $(( $(date +%s) - start )) s in $dir/"
+cmake --build "$dir" -j "$(nproc)" "${targets[@]}"
+echo "build ($preset${1:+, $*}): $(( $(date +%s) - start )) s in $dir/"

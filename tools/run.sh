@@ -5,5 +5,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/deps.sh
-bash tools/build.sh release
+bash tools/build.sh release mavplan_runtime  # the CLI and plugins only; tools/test.sh builds the rest
 ./build/bin/mavplan fly config/missions/forest_moving.yaml --seed 1 "$@"

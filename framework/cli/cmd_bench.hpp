@@ -6,6 +6,7 @@
 //   RunRecord[] + Manifest --writeOutputs--> results.csv, summary.md, ompl/*.log, plots/*.svg
 // The per-run JSON records are the single source of truth: interrupting, sharding and
 // `bench merge` all just regenerate the outputs from whatever records exist.
+#include <mavplan/solve.hpp>  // Termination
 #include <mavplan/world_loader.hpp>
 
 #include <cstdint>
@@ -17,12 +18,10 @@
 
 namespace mavplan::cli::bench {
 
-// How every run of an experiment stops (overrides the registry instance's `termination`).
-enum class Rule {
-  FirstSolution,  // first exact solution, or the time cap
-  TimeBudget,     // always the full budget, recording best cost over time
-};
-const char* toString(Rule rule);
+// How every run of an experiment stops (overrides the registry instance's `termination`),
+// in the bench file's words: first_solution (the first exact solution, or the time cap) or
+// time_budget (always the full budget, recording best cost over time).
+const char* ruleName(Termination rule);
 
 // One world x one query: what a run plans on.
 struct Problem {
@@ -38,7 +37,7 @@ struct Experiment {
   std::string reference;
   std::vector<Problem> problems;
   int runs = 10;
-  Rule rule = Rule::FirstSolution;
+  Termination rule = Termination::FirstSolution;
   double time_limit_s = 1.0;     // cap (FirstSolution) or budget (TimeBudget)
   double memory_limit_mb = 0.0;  // RLIMIT_AS of each run's process; 0 = none
   double timeout_s = 0.0;        // wall time of one run's process before it is killed

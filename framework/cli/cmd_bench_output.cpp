@@ -3,6 +3,7 @@
 
 #include <mavplan/errors.hpp>
 #include <mavplan/planning.hpp>
+#include <mavplan/registry.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -116,7 +117,7 @@ Manifest makeManifest(const BenchSpec& spec) {
       x.problem_sources.push_back(p.source);
     }
     x.runs = e.runs;
-    x.rule = toString(e.rule);
+    x.rule = ruleName(e.rule);
     x.time_limit_s = e.time_limit_s;
     x.memory_limit_mb = e.memory_limit_mb;
     for (const auto& id : e.planners) {

@@ -1,23 +1,16 @@
 // One benchmark run, in its own process (`mavplan bench-run`), and its JSON record.
 //
 // Why not mavplan::plan(): the bench imposes the experiment's termination rule on every
-// planner and records best cost over time. Cost over time comes from the ProblemDefinition's
-// intermediate-solution callback, which the planner calls on its own thread at each
-// improvement: exact improvement times, no sampling thread racing the planner (OMPL's
-// Benchmark polls progress properties from a second thread), and deterministic content.
+// planner, warms the process up and records best cost over time (solve()'s on_improvement:
+// the planner's own intermediate-solution callback, so exact improvement times and
+// deterministic content, not OMPL Benchmark's polling thread).
 #include "cmd_bench.hpp"
 
 #include <mavplan/ompl_collision.hpp>
-#include <mavplan/path_processing.hpp>
-#include <mavplan/planner_report.hpp>
 #include <mavplan/planning.hpp>
+#include <mavplan/registry.hpp>
+#include <mavplan/solve.hpp>
 
-#include <ompl/base/Planner.h>
-#include <ompl/base/PlannerTerminationCondition.h>
-#include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/geometric/PathGeometric.h>
-#include <ompl/util/RandomNumbers.h>
 #include <nlohmann/json.hpp>
 
 #include <sys/resource.h>
@@ -44,22 +37,6 @@ double maxRssMb() {
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 double num(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
 
-// Start, goal and a path-length objective. FirstSolution: any solution satisfies the
-// objective, so optimizing planners stop at it. TimeBudget: the default threshold (0 m) is
-// never met, so every planner uses the budget.
-std::shared_ptr<ompl::base::ProblemDefinition> makeProblemDefinition(
-    const std::shared_ptr<ompl::base::SpaceInformation>& si, const PlanningProblem& problem, Rule rule) {
-  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
-  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
-  fromVec3(problem.start, start.get());
-  fromVec3(problem.goal, goal.get());
-  pdef->setStartAndGoalStates(start, goal);
-  auto objective = std::make_shared<ompl::base::PathLengthOptimizationObjective>(si);
-  if (rule == Rule::FirstSolution) objective->setCostThreshold(objective->infiniteCost());
-  pdef->setOptimizationObjective(objective);
-  return pdef;
-}
-
 // Each run is a fresh process, so its first solve would pay for page faults, lazy
 // initialisation in OMPL and FCL and cold caches (measured: A* 18x, RRTConnect 14x slower than
 // in a warm process). A replanning vehicle runs its planner in a warm process, so the timed
@@ -67,18 +44,6 @@ std::shared_ptr<ompl::base::ProblemDefinition> makeProblemDefinition(
 // (its own sampler counter; same SpaceInformation). It draws from the run's seeded random
 // stream, so runs stay reproducible from their seed.
 constexpr double kWarmUpLimitS = 0.5;
-
-void warmUp(const PlannerRegistry& registry, const std::string& planner_id,
-            const std::shared_ptr<ompl::base::SpaceInformation>& si, const PlanningContext& context,
-            const PlanningProblem& problem, double limit_s) {
-  ConfiguredPlanner warm = registry.makePlanner(planner_id, si, context);
-  auto pdef = makeProblemDefinition(si, problem, Rule::FirstSolution);
-  warm.planner->setProblemDefinition(pdef);
-  warm.planner->setup();
-  warm.planner->solve(
-      ompl::base::plannerOrTerminationCondition(ompl::base::timedPlannerTerminationCondition(limit_s),
-                                                ompl::base::exactSolnPlannerTerminationCondition(pdef)));
-}
 
 }  // namespace
 
@@ -98,60 +63,42 @@ RunRecord executeRun(const BenchSpec& spec, const RunSpec& run) {
   const PlannerRegistry registry = PlannerRegistry::fromFile(spec.planners_file);
   const PlanningProblem problem = problem_ref.load();
   validateQuery(problem);
-  const PlannerInstance& instance = registry.planner(rec.planner);
-  rec.planner_type = instance.type;
+  rec.planner_type = registry.planner(rec.planner).type;
 
   auto si = makeSpaceInformation(problem.world.bounds, problem.world.obstacles, problem.robot);
   const PlanningContext context = makePlanningContext(problem);
-  warmUp(registry, rec.planner, si, context, problem, std::min(exp.time_limit_s, kWarmUpLimitS));
+  {
+    ConfiguredPlanner warm = registry.makePlanner(rec.planner, si, context);
+    SolveRequest warm_up;
+    warm_up.time_limit_s = std::min(exp.time_limit_s, kWarmUpLimitS);
+    warm_up.smooth = false;
+    solve(warm, context, warm_up);
+  }
   ConfiguredPlanner configured = registry.makePlanner(rec.planner, si, context);
   rec.sampler = configured.sampler_usage.sampler_id;
 
-  auto pdef = makeProblemDefinition(si, problem, exp.rule);
-  const ompl::base::OptimizationObjectivePtr objective = pdef->getOptimizationObjective();
-
-  std::chrono::steady_clock::time_point t0;
-  pdef->setIntermediateSolutionCallback([&rec, &t0](const ompl::base::Planner*,
-                                                    const std::vector<const ompl::base::State*>&,
-                                                    ompl::base::Cost c) {
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (rec.progress.empty() || c.value() < rec.progress.back().second)
-      rec.progress.emplace_back(t, c.value());
-  });
-
-  ompl::base::Planner& planner = *configured.planner;
-  planner.setProblemDefinition(pdef);
-  planner.setup();
-  ompl::base::PlannerTerminationCondition ptc =
-      ompl::base::timedPlannerTerminationCondition(exp.time_limit_s);
-  if (exp.rule == Rule::FirstSolution)
-    ptc = ompl::base::plannerOrTerminationCondition(ptc,
-                                                    ompl::base::exactSolnPlannerTerminationCondition(pdef));
-
-  t0 = std::chrono::steady_clock::now();
-  const ompl::base::PlannerStatus status = planner.solve(ptc);
-  rec.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rec.status = status.asString();
-  rec.solved = status == ompl::base::PlannerStatus::EXACT_SOLUTION;
-  rec.approximate = status == ompl::base::PlannerStatus::APPROXIMATE_SOLUTION;
-  if (auto* report = dynamic_cast<const PlannerReport*>(&planner); report && !rec.solved)
-    rec.message = report->failureReason();
-  rec.best_cost = std::nan("");
-  rec.length_m = rec.smoothed_length_m = rec.path_cost = std::nan("");
+  SolveRequest request;
+  request.termination = exp.rule;
+  request.time_limit_s = exp.time_limit_s;
+  request.metrics = true;
+  request.on_improvement = [&rec](double t, double cost) {
+    if (rec.progress.empty() || cost < rec.progress.back().second) rec.progress.emplace_back(t, cost);
+  };
+  const SolveResult solved = solve(configured, context, request);
+  rec.time_s = solved.time_s;
+  rec.status = solved.status;
+  rec.solved = solved.exact;
+  rec.approximate = solved.approximate;
+  rec.message = solved.message;
+  rec.best_cost = solved.cost;
+  rec.length_m = solved.length_m;
+  rec.smoothed_length_m = rec.path_cost = std::nan("");
   rec.min_clearance_m = rec.mean_deviation_m = rec.max_deviation_m = std::nan("");
-  if (pdef->hasSolution()) {
-    auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
-    Path3 raw;
-    for (const ompl::base::State* s : path->getStates()) raw.push_back(toVec3(s));
-    rec.length_m = pathLength(raw);
-    rec.best_cost = path->cost(objective).value();
+  if (solved.metrics) {
     // Planners that report no intermediate solutions (RRTConnect, A*) get one point at the end.
     if (rec.progress.empty() || rec.best_cost < rec.progress.back().second)
       rec.progress.emplace_back(rec.time_s, rec.best_cost);
-    const SmoothingResult smoothed =
-        smoothPath(raw, instance.smoothing, *problem.world.obstacles, problem.robot, si);
-    const PathMetrics m = computeMetrics(raw, smoothed, context.target_trajectory, *problem.world.obstacles,
-                                         problem.robot, 0.5 * problem.world.obstacles->resolution_m());
+    const PathMetrics& m = *solved.metrics;
     rec.smoothed_length_m = m.smoothed_length_m;
     rec.path_cost = m.path_cost;
     rec.min_clearance_m = m.min_clearance_m;
@@ -159,7 +106,7 @@ RunRecord executeRun(const BenchSpec& spec, const RunSpec& run) {
     rec.max_deviation_m = m.max_deviation_m;
     rec.smoothing = m.smoothing;
   }
-  if (configured.sampler_usage.samples) rec.sampler_samples = *configured.sampler_usage.samples;
+  rec.sampler_samples = solved.sampler_samples;
   rec.memory_mb = maxRssMb();
   return rec;
 }

@@ -6,7 +6,9 @@
 
 #include <mavplan/config.hpp>
 #include <mavplan/planning.hpp>
+#include <mavplan/registry.hpp>
 #include <mavplan/world_generator.hpp>
+#include <mavplan/world_loader.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -18,7 +20,9 @@ namespace mavplan::cli::bench {
 
 namespace fs = std::filesystem;
 
-const char* toString(Rule rule) { return rule == Rule::FirstSolution ? "first_solution" : "time_budget"; }
+const char* ruleName(Termination rule) {
+  return rule == Termination::FirstSolution ? "first_solution" : "time_budget";
+}
 
 namespace {
 
@@ -211,8 +215,8 @@ Experiment readExperiment(const ConfigNode& entry, const ConfigNode& root, const
     if (!names.insert(p.name).second) worlds->fail("world/query name '" + p.name + "' occurs twice");
   if (auto v = s.get("runs")) e.runs = static_cast<int>(v->asInt(1, 1000000));
   if (auto v = s.get("termination"))
-    e.rule = v->asChoice({"first_solution", "time_budget"}) == "first_solution" ? Rule::FirstSolution
-                                                                                : Rule::TimeBudget;
+    e.rule = v->asChoice({"first_solution", "time_budget"}) == "first_solution" ? Termination::FirstSolution
+                                                                                : Termination::TimeLimit;
   if (auto v = s.get("time_limit_s")) e.time_limit_s = v->asDouble(1e-3, 86400.0);
   if (auto v = s.get("memory_limit_mb")) e.memory_limit_mb = v->asDouble(0.0, 1e9);
   e.timeout_s = 3.0 * e.time_limit_s + 30.0;  // generous: startup, world loading, smoothing

@@ -3,6 +3,8 @@
 #include "json_output.hpp"
 
 #include <mavplan/planning.hpp>
+#include <mavplan/registry.hpp>
+#include <mavplan/world_loader.hpp>
 
 #include <ompl/util/Console.h>
 

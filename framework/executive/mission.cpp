@@ -2,7 +2,7 @@
 // registry replanner, the Executive; then the flight's measures from the executive's records
 // and the simulator's ground truth.
 #include <mavplan/executive/mission.hpp>
-#include <mavplan/path_processing.hpp>
+#include <mavplan/path_metrics.hpp>
 #include <mavplan/perception/cloud_pipeline.hpp>
 #include <mavplan/planning.hpp>
 #include <mavplan/plugin_loader.hpp>

@@ -1,16 +1,9 @@
 #include <mavplan/executive/replanner.hpp>
 #include <mavplan/ompl_collision.hpp>
-#include <mavplan/path_processing.hpp>
 #include <mavplan/registry.hpp>
-
-#include <ompl/base/Planner.h>
-#include <ompl/base/PlannerTerminationCondition.h>
-#include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/geometric/PathGeometric.h>
+#include <mavplan/solve.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 
@@ -21,9 +14,7 @@ namespace {
 ReplanOutcome planOnce(const PlannerRegistry& registry, const std::string& id, double time_limit_s,
                        const ReplanRequest& request, const Vec3& start_p, const Vec3& goal_p,
                        const Aabb& bounds, const RobotBody& body, const ObstacleQueryPtr& snapshot) {
-  ReplanOutcome out;
   const PlannerInstance& instance = registry.planner(id);
-  auto si = makeSpaceInformation(bounds, snapshot, body);
   PlanningContext context;
   context.obstacles = snapshot;
   context.robot = body;
@@ -31,35 +22,21 @@ ReplanOutcome planOnce(const PlannerRegistry& registry, const std::string& id, d
   context.start = start_p;
   context.goal = goal_p;
   context.target_trajectory = request.target.size() >= 2 ? request.target : Path3{start_p, goal_p};
-  ConfiguredPlanner configured = registry.makePlanner(id, si, context);
+  ConfiguredPlanner configured =
+      registry.makePlanner(id, makeSpaceInformation(bounds, snapshot, body), context);
 
-  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
-  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
-  fromVec3(start_p, start.get());
-  fromVec3(goal_p, goal.get());
-  pdef->setStartAndGoalStates(start, goal);
-  auto objective = std::make_shared<ompl::base::PathLengthOptimizationObjective>(si);
-  if (instance.termination == Termination::FirstSolution)
-    objective->setCostThreshold(objective->infiniteCost());
-  pdef->setOptimizationObjective(objective);
-  configured.planner->setProblemDefinition(pdef);
-  configured.planner->setup();
-  auto ptc = ompl::base::timedPlannerTerminationCondition(time_limit_s);
-  if (instance.termination == Termination::FirstSolution)
-    ptc = ompl::base::plannerOrTerminationCondition(ptc,
-                                                    ompl::base::exactSolnPlannerTerminationCondition(pdef));
-  const auto t0 = std::chrono::steady_clock::now();
-  const ompl::base::PlannerStatus status = configured.planner->solve(ptc);
-  out.planner_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (status != ompl::base::PlannerStatus::EXACT_SOLUTION || !pdef->hasSolution()) {
-    out.message = std::string("planner ") + id + ": " + status.asString();
+  SolveRequest solve_request;
+  solve_request.termination = instance.termination;
+  solve_request.time_limit_s = time_limit_s;
+  solve_request.smooth_approximate = false;  // never flown: no time spent on it
+  const SolveResult solved = solve(configured, context, solve_request);
+  ReplanOutcome out;
+  out.planner_time_s = solved.time_s;
+  if (!solved.exact || solved.path.empty()) {
+    out.message = std::string("planner ") + id + ": " + solved.status;
     return out;
   }
-  Path3 raw;
-  for (const ompl::base::State* s :
-       pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>()->getStates())
-    raw.push_back(toVec3(s));
-  out.path = smoothPath(raw, instance.smoothing, *snapshot, body, si).path;
+  out.path = solved.smoothed->path;
   out.solved = out.path.size() >= 2;
   if (out.solved) out.solved_by = id;
   return out;

@@ -20,13 +20,6 @@ void requirePositive(double value, const char* name) {
 
 }  // namespace
 
-RobotBody inflated(const RobotBody& body, double margin_m) {
-  RobotBody b = body;
-  b.radius_m += margin_m;
-  b.size_m += Vec3::Constant(2.0 * margin_m);
-  return b;
-}
-
 void EstimatorConfig::validate() const {
   requirePositive(split_distance_m, "split_distance_m");
   requirePositive(replanning_distance_m, "replanning_distance_m");

@@ -12,12 +12,6 @@ namespace mavplan {
 
 namespace fs = std::filesystem;
 
-std::string joinList(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
-  return out.empty() ? "(none)" : out;
-}
-
 namespace {
 
 std::string locate(const std::string& file, const YAML::Mark& mark) {

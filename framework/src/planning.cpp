@@ -2,17 +2,12 @@
 
 #include <mavplan/config.hpp>
 #include <mavplan/ompl_collision.hpp>
-#include <mavplan/path_processing.hpp>
-#include <mavplan/planner_report.hpp>
+#include <mavplan/registry.hpp>
+#include <mavplan/solve.hpp>
+#include <mavplan/world.hpp>
 
-#include <ompl/base/Planner.h>
-#include <ompl/base/PlannerTerminationCondition.h>
-#include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include <chrono>
 #include <sstream>
 
 namespace mavplan {
@@ -79,54 +74,27 @@ PlanResult plan(const PlannerRegistry& registry, const PlanningProblem& problem,
   validateQuery(problem);
 
   result.seed = ompl::RNG::getSeed();
-
   auto si = makeSpaceInformation(problem.world.bounds, problem.world.obstacles, problem.robot);
   const PlanningContext context = makePlanningContext(problem);
-
   ConfiguredPlanner configured = registry.makePlanner(result.planner_id, si, context);
   result.sampler_id = configured.sampler_usage.sampler_id;
 
-  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
-  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
-  fromVec3(problem.start, start.get());
-  fromVec3(problem.goal, goal.get());
-  pdef->setStartAndGoalStates(start, goal);
-  auto objective = std::make_shared<ompl::base::PathLengthOptimizationObjective>(si);
-  if (instance.termination == Termination::FirstSolution)
-    objective->setCostThreshold(objective->infiniteCost());  // any solution satisfies: stop at the first
-  pdef->setOptimizationObjective(objective);
-
-  ompl::base::Planner& planner = *configured.planner;
-  planner.setProblemDefinition(pdef);
-  planner.setup();
-
-  ompl::base::PlannerTerminationCondition ptc =
-      ompl::base::timedPlannerTerminationCondition(request.time_limit_s);
-  if (instance.termination == Termination::FirstSolution)
-    ptc = ompl::base::plannerOrTerminationCondition(ptc,
-                                                    ompl::base::exactSolnPlannerTerminationCondition(pdef));
-
-  const auto t0 = std::chrono::steady_clock::now();
-  const ompl::base::PlannerStatus status = planner.solve(ptc);
-  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  result.status = status.asString();
-  result.exact = status == ompl::base::PlannerStatus::EXACT_SOLUTION;
-  result.solved = result.exact;
-  if (auto* report = dynamic_cast<const PlannerReport*>(&planner); report && !result.solved)
-    result.message = report->failureReason();
-  if (pdef->hasSolution()) {
-    auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
-    for (const ompl::base::State* s : path->getStates()) result.waypoints.push_back(toVec3(s));
-    result.length_m = pathLength(result.waypoints);
-    const SmoothingResult smoothed =
-        smoothPath(result.waypoints, instance.smoothing, *problem.world.obstacles, problem.robot, si);
-    result.metrics =
-        computeMetrics(result.waypoints, smoothed, context.target_trajectory, *problem.world.obstacles,
-                       problem.robot, 0.5 * problem.world.obstacles->resolution_m());
-    result.smoothed_waypoints = smoothed.path;
+  SolveRequest solve_request;
+  solve_request.termination = instance.termination;
+  solve_request.time_limit_s = request.time_limit_s;
+  solve_request.metrics = true;
+  const SolveResult solved = solve(configured, context, solve_request);
+  result.time_s = solved.time_s;
+  result.status = solved.status;
+  result.exact = result.solved = solved.exact;
+  result.message = solved.message;
+  result.sampler_samples = solved.sampler_samples;
+  if (!solved.path.empty()) {
+    result.waypoints = solved.path;
+    result.length_m = solved.length_m;
+    result.metrics = *solved.metrics;
+    result.smoothed_waypoints = solved.smoothed->path;
   }
-  if (configured.sampler_usage.samples) result.sampler_samples = *configured.sampler_usage.samples;
   return result;
 }
 

@@ -1,7 +1,7 @@
 #include <mavplan/plugin_loader.hpp>
 
-#include <mavplan/config.hpp>
 #include <mavplan/drone.hpp>
+#include <mavplan/errors.hpp>  // joinList
 #include <mavplan/map.hpp>
 
 #include <ompl/base/Planner.h>

@@ -6,11 +6,7 @@
 #include "sampler_usage.hpp"
 
 #include <ompl/base/Planner.h>
-#include <ompl/base/PlannerTerminationCondition.h>
-#include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include <dlfcn.h>
@@ -66,23 +62,16 @@ std::string samplerBypassed(const PlannerInstance& planner, const SamplerInstanc
   auto samples = std::make_shared<std::uint64_t>(0);
   si->getStateSpace()->setStateSamplerAllocator(
       countingAllocator(makeSamplerAllocator(sampler.entry, sampler.params, context), samples));
-  auto probe = makePlanner(planner.entry, si, context);
-  if (!applyOmplParams(*probe, planner.params).empty()) return "";  // reported elsewhere
-  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
-  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
-  for (int i = 0; i < 3; ++i) start[i] = context.start[i], goal[i] = context.goal[i];
-  pdef->setStartAndGoalStates(start, goal);
-  auto objective = std::make_shared<ompl::base::PathLengthOptimizationObjective>(si);
-  objective->setCostThreshold(objective->infiniteCost());
-  pdef->setOptimizationObjective(objective);
-  probe->setProblemDefinition(pdef);
+  ConfiguredPlanner probe{makePlanner(planner.entry, si, context), &planner, {sampler.id, samples}};
+  if (!applyOmplParams(*probe.planner, planner.params).empty()) return "";  // reported elsewhere
   // Stops at the first sample drawn, an exact solution (an informed planner solves the empty
   // cube at once without our sampler) or 2 s. Not a short time limit: on a loaded machine a
   // 50 ms probe was sometimes preempted before its first iteration and refused a valid pairing.
-  const ompl::base::PlannerTerminationCondition sampled([samples] { return *samples > 0; });
-  probe->solve(ompl::base::plannerOrTerminationCondition(
-      ompl::base::plannerOrTerminationCondition(ompl::base::timedPlannerTerminationCondition(2.0), sampled),
-      ompl::base::exactSolnPlannerTerminationCondition(pdef)));
+  SolveRequest request;
+  request.time_limit_s = 2.0;
+  request.stop_when = [samples] { return *samples > 0; };
+  request.smooth = false;
+  solve(probe, context, request);
   if (*samples > 0) return "";
   return "planner type '" + planner.type + "' never draws from sampler '" + sampler.id +
          "' (OMPL's informed planners use their own informed sampler); pair the sampler with a planner that "

@@ -1,7 +1,7 @@
 #include "trajectory_aware_sampler.hpp"
 
+#include <mavplan/geometry.hpp>
 #include <mavplan/ompl_collision.hpp>
-#include <mavplan/path_processing.hpp>
 
 #include <cmath>
 

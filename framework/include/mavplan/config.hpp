@@ -85,9 +85,6 @@ class ConfigNode {
   std::string key_path_;
 };
 
-// Formats a list for messages: "a, b, c".
-std::string joinList(const std::vector<std::string>& items);
-
 // A plugin's `params:` map checked against its declared specs: unknown names list the valid
 // ones, values are type- and range-checked, undeclared ones get their defaults. Errors carry
 // file:line:col. `params` may be absent (all defaults).

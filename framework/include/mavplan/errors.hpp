@@ -3,8 +3,16 @@
 // fault and what would be accepted; callers print what() as it is.
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace mavplan {
+
+// "a, b, c" ("(none)" when empty): the accepted values an error message lists.
+inline std::string joinList(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out.empty() ? "(none)" : out;
+}
 
 class Error : public std::runtime_error {
  public:

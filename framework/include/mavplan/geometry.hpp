@@ -46,8 +46,17 @@ struct RobotBody {
   double boundingRadius() const { return shape == Shape::Sphere ? radius_m : 0.5 * size_m.norm(); }
 };
 
+// `body` grown by margin_m on every side (the safety margin of conflict checks and replans).
+RobotBody inflated(const RobotBody& body, double margin_m);
+
 using Path3 = std::vector<Vec3>;
 
 double pathLength(const Path3& path);
+
+// Resamples a polyline at `count` points equally spaced in arc length (ends kept).
+Path3 resampleByArcLength(const Path3& path, std::size_t count);
+
+// Closest point to `p` on the polyline `path`.
+Vec3 closestPointOnPath(const Path3& path, const Vec3& p);
 
 }  // namespace mavplan

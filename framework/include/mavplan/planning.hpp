@@ -1,12 +1,36 @@
 #pragma once
-// One planning query, end to end: space, collision checking, configured planner, solve.
-#include <mavplan/registry.hpp>
-#include <mavplan/world_loader.hpp>
+// One planning query, end to end: space, collision checking, configured planner, solve
+// (solve.hpp). The problem is what a problem file describes (world_loader.hpp reads them).
+#include <mavplan/geometry.hpp>
+#include <mavplan/path_metrics.hpp>
+#include <mavplan/planning_context.hpp>
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 
 namespace mavplan {
+
+class FclWorld;
+class PlannerRegistry;
+
+struct LoadedWorld {
+  Aabb bounds;
+  std::shared_ptr<FclWorld> obstacles;
+  std::string source;  // file it came from, or the problem file for inline worlds
+};
+
+struct PlanningProblem {
+  std::string name;    // file stem
+  std::string source;  // the problem file
+  LoadedWorld world;
+  RobotBody robot;
+  Vec3 start = Vec3::Zero();
+  Vec3 goal = Vec3::Zero();
+  std::optional<std::string> planner;  // registry id
+  Path3 target_trajectory;             // empty = straight line start -> goal
+};
 
 struct PlanRequest {
   std::string planner_id;  // empty: the problem's planner, else the registry default
@@ -26,7 +50,7 @@ struct PlanResult {
   double time_s = 0.0;  // wall time inside Planner::solve
   double length_m = 0.0;
   Path3 waypoints;
-  // After smoothing (see path_processing.hpp); empty when there is no path.
+  // After smoothing (see smoothing.hpp); empty when there is no path.
   Path3 smoothed_waypoints;
   PathMetrics metrics;
   std::uint64_t seed = 0;  // OMPL's process-wide seed in effect

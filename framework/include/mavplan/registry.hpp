@@ -12,8 +12,8 @@
 //
 // Everything is validated when the file is loaded (types exist, parameter names, types and
 // ranges, sampler ids), so a typo fails before any planning starts, with file:line.
-#include <mavplan/path_processing.hpp>
 #include <mavplan/plugin_loader.hpp>
+#include <mavplan/solve.hpp>  // Termination, Smoothing
 
 #include <map>
 #include <memory>
@@ -23,12 +23,6 @@
 namespace mavplan {
 
 class ConfigNode;
-
-// When a planner instance stops.
-enum class Termination {
-  FirstSolution,  // at the first exact solution, or at the time limit (the paper's setting)
-  TimeLimit,      // keep improving until the time limit (anytime planners)
-};
 
 struct SamplerInstance {
   std::string id;

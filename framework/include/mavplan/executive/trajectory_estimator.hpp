@@ -53,9 +53,6 @@ struct ReplanRequest {
   double conflict_distance_m = 0.0;  // along the path from P_current to the first conflict
 };
 
-// `body` grown by margin_m on every side (the safety margin of conflict checks and replans).
-RobotBody inflated(const RobotBody& body, double margin_m);
-
 struct EstimatorUpdate {
   std::size_t popped = 0;                // waypoints popped this update
   bool done = false;                     // T_online and T_rest are empty: goal reached

@@ -1,41 +1,12 @@
 #pragma once
-// What happens to a planner's raw path: smoothing (never returning a colliding path) and the
-// metrics reported with every solution.
+// The metrics reported with every solution: length, clearance, deviation from the target
+// trajectory and the paper's path cost.
 #include <mavplan/obstacle_query.hpp>
+#include <mavplan/smoothing.hpp>
 
-#include <memory>
 #include <string>
 
-namespace ompl::base {
-class SpaceInformation;
-}
-
 namespace mavplan {
-
-enum class Smoothing { BSpline, Shortcut, None };
-const char* toString(Smoothing smoothing);
-
-struct SmoothingResult {
-  Path3 path;
-  // What was actually returned: "bspline", "shortcut" or "none" (the raw path) — a B-spline
-  // that collides falls back to shortcutting, and that to the raw path.
-  std::string used;
-};
-
-// Smooths `raw` and re-checks the result against `obstacles` segment by segment (the returned
-// polyline is exactly what is checked). The B-spline is fitted to the raw path densified to
-// `max_segment_m` so it cannot cut corners by more than a fraction of that; on collision the
-// spacing is halved a few times before falling back. Shortcutting uses OMPL's PathSimplifier on
-// `si` (its motion validator checks the swept volume).
-SmoothingResult smoothPath(const Path3& raw, Smoothing method, const ObstacleQuery& obstacles,
-                           const RobotBody& body, const std::shared_ptr<ompl::base::SpaceInformation>& si,
-                           double max_segment_m = 0.5);
-
-// Resamples a polyline at `count` points equally spaced in arc length (ends kept).
-Path3 resampleByArcLength(const Path3& path, std::size_t count);
-
-// Closest point to `p` on the polyline `path`.
-Vec3 closestPointOnPath(const Path3& path, const Vec3& p);
 
 // The paper's path cost (its "3D Planner Performance" section): q^T A q / T^T A T, with A the
 // tridiagonal (2, -1) matrix. The paper leaves the sampling open; here both paths are

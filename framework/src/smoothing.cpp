@@ -1,0 +1,78 @@
+#include <mavplan/smoothing.hpp>
+
+#include <mavplan/bspline.hpp>
+#include <mavplan/ompl_collision.hpp>
+
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mavplan {
+
+const char* toString(Smoothing smoothing) {
+  switch (smoothing) {
+    case Smoothing::BSpline:
+      return "bspline";
+    case Smoothing::Shortcut:
+      return "shortcut";
+    case Smoothing::None:
+      return "none";
+  }
+  return "?";
+}
+
+namespace {
+
+bool polylineFree(const Path3& path, const ObstacleQuery& obstacles, const RobotBody& body) {
+  for (std::size_t i = 1; i < path.size(); ++i)
+    if (!obstacles.isSegmentFree(path[i - 1], path[i], body)) return false;
+  return true;
+}
+
+std::optional<Path3> bsplineSmooth(const Path3& raw, const ObstacleQuery& obstacles, const RobotBody& body,
+                                   double max_segment_m) {
+  // Halving the control spacing pulls the curve towards the raw path, which is free.
+  for (int attempt = 0; attempt < 4; ++attempt, max_segment_m *= 0.5) {
+    const Path3 control = densify(raw, max_segment_m);
+    const BSpline spline(control, 2);
+    // About four curve points per control point: smooth to the eye, cheap to check.
+    const Path3 curve = spline.sample(std::max<std::size_t>(2, 4 * control.size()));
+    if (polylineFree(curve, obstacles, body)) return curve;
+  }
+  return std::nullopt;
+}
+
+std::optional<Path3> shortcutSmooth(const Path3& raw, const ObstacleQuery& obstacles, const RobotBody& body,
+                                    const std::shared_ptr<ompl::base::SpaceInformation>& si) {
+  if (!si) return std::nullopt;
+  ompl::geometric::PathGeometric path(si);
+  ompl::base::ScopedState<> state(si->getStateSpace());
+  for (const Vec3& p : raw) {
+    fromVec3(p, state.get());
+    path.append(state.get());
+  }
+  ompl::geometric::PathSimplifier(si).shortcutPath(path);
+  Path3 out;
+  for (const ompl::base::State* s : path.getStates()) out.push_back(toVec3(s));
+  if (!polylineFree(out, obstacles, body)) return std::nullopt;
+  return out;
+}
+
+}  // namespace
+
+SmoothingResult smoothPath(const Path3& raw, Smoothing method, const ObstacleQuery& obstacles,
+                           const RobotBody& body, const std::shared_ptr<ompl::base::SpaceInformation>& si,
+                           double max_segment_m) {
+  if (raw.size() >= 3) {
+    if (method == Smoothing::BSpline)
+      if (auto curve = bsplineSmooth(raw, obstacles, body, max_segment_m)) return {*curve, "bspline"};
+    if (method == Smoothing::BSpline || method == Smoothing::Shortcut)
+      if (auto shortcut = shortcutSmooth(raw, obstacles, body, si)) return {*shortcut, "shortcut"};
+  }
+  return {raw, "none"};
+}
+
+}  // namespace mavplan

@@ -1,0 +1,97 @@
+#include <mavplan/solve.hpp>
+
+#include <mavplan/ompl_collision.hpp>
+#include <mavplan/planner_report.hpp>
+#include <mavplan/registry.hpp>
+
+#include <ompl/base/Planner.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include <chrono>
+
+namespace mavplan {
+
+namespace ob = ompl::base;
+
+namespace {
+
+// Start, goal and a path-length objective. FirstSolution: any solution satisfies the
+// objective, so optimizing planners stop at it. TimeLimit: the default threshold (0 m) is never
+// met, so every planner uses the whole time.
+std::shared_ptr<ob::ProblemDefinition> makeProblemDefinition(const ob::SpaceInformationPtr& si,
+                                                             const PlanningContext& problem,
+                                                             Termination termination) {
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+  fromVec3(problem.start, start.get());
+  fromVec3(problem.goal, goal.get());
+  pdef->setStartAndGoalStates(start, goal);
+  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  if (termination == Termination::FirstSolution) objective->setCostThreshold(objective->infiniteCost());
+  pdef->setOptimizationObjective(objective);
+  return pdef;
+}
+
+ob::PlannerTerminationCondition makeTermination(const SolveRequest& request,
+                                                const std::shared_ptr<ob::ProblemDefinition>& pdef) {
+  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(request.time_limit_s);
+  if (request.stop_when)
+    ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition(request.stop_when));
+  if (request.termination == Termination::FirstSolution)
+    ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(pdef));
+  return ptc;
+}
+
+// The raw path, its cost, and what the request asks for of it.
+void postProcess(const ob::ProblemDefinition& pdef, const ConfiguredPlanner& configured,
+                 const PlanningContext& problem, const SolveRequest& request, SolveResult& result) {
+  const ob::SpaceInformationPtr& si = configured.planner->getSpaceInformation();
+  auto path = pdef.getSolutionPath()->as<ompl::geometric::PathGeometric>();
+  for (const ob::State* s : path->getStates()) result.path.push_back(toVec3(s));
+  result.length_m = pathLength(result.path);
+  result.cost = path->cost(pdef.getOptimizationObjective()).value();
+  if (!request.smooth || (!result.exact && !request.smooth_approximate)) return;
+  const Smoothing method = configured.instance ? configured.instance->smoothing : Smoothing::None;
+  result.smoothed = smoothPath(result.path, method, *problem.obstacles, problem.robot, si);
+  if (request.metrics)
+    result.metrics =
+        computeMetrics(result.path, *result.smoothed, problem.target_trajectory, *problem.obstacles,
+                       problem.robot, 0.5 * problem.obstacles->resolution_m());
+}
+
+}  // namespace
+
+SolveResult solve(ConfiguredPlanner& configured, const PlanningContext& problem,
+                  const SolveRequest& request) {
+  ob::Planner& planner = *configured.planner;
+  auto pdef = makeProblemDefinition(planner.getSpaceInformation(), problem, request.termination);
+
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point t0;
+  if (request.on_improvement)
+    pdef->setIntermediateSolutionCallback(
+        [&request, &t0](const ob::Planner*, const std::vector<const ob::State*>&, ob::Cost cost) {
+          request.on_improvement(std::chrono::duration<double>(Clock::now() - t0).count(), cost.value());
+        });
+  planner.setProblemDefinition(pdef);
+  planner.setup();
+  const ob::PlannerTerminationCondition ptc = makeTermination(request, pdef);
+
+  SolveResult result;
+  t0 = Clock::now();
+  const ob::PlannerStatus status = planner.solve(ptc);
+  result.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  result.status = status.asString();
+  result.exact = status == ob::PlannerStatus::EXACT_SOLUTION;
+  result.approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
+  if (auto* report = dynamic_cast<const PlannerReport*>(&planner); report && !result.exact)
+    result.message = report->failureReason();
+  if (pdef->hasSolution()) postProcess(*pdef, configured, problem, request, result);
+  if (configured.sampler_usage.samples) result.sampler_samples = *configured.sampler_usage.samples;
+  return result;
+}
+
+}  // namespace mavplan
