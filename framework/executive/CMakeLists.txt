@@ -5,6 +5,8 @@ add_library(mavplan_executive SHARED
   trajectory_estimator.cpp
   command_generator.cpp
   executive.cpp
+  safety.cpp
+  replan_tracker.cpp
   replanner.cpp
   motion_tracker.cpp
   mission.cpp

@@ -34,6 +34,7 @@
 // lost. The event log is the one structure written by several threads: append-only under
 // `events_mutex_`.
 #include <mavplan/executive/executive.hpp>
+#include <mavplan/executive/replan_tracker.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -70,22 +71,6 @@ const char* toString(ExecState state) {
       return "done";
     case ExecState::Failed:
       return "failed";
-  }
-  return "unknown";
-}
-
-const char* toString(WatchdogVerdict verdict) {
-  switch (verdict) {
-    case WatchdogVerdict::Ok:
-      return "ok";
-    case WatchdogVerdict::StaleOdometry:
-      return "stale_odometry";
-    case WatchdogVerdict::StaleClouds:
-      return "stale_clouds";
-    case WatchdogVerdict::PlannerTimeout:
-      return "planner_timeout";
-    case WatchdogVerdict::FailSafe:
-      return "fail_safe";
   }
   return "unknown";
 }
@@ -134,31 +119,6 @@ void ExecutiveConfig::validate() const {
     throw std::invalid_argument("executive: max_consecutive_failures must be >= 1");
   if (!std::isnan(takeoff_altitude_m) && !(std::isfinite(takeoff_altitude_m) && takeoff_altitude_m > 0.0))
     throw std::invalid_argument("executive: takeoff_altitude_m must be > 0");
-}
-
-WatchdogVerdict checkWatchdog(const WatchdogInput& in, const ExecutiveConfig& config) {
-  if (in.clearance_m < config.fail_safe_distance_m) return WatchdogVerdict::FailSafe;
-  if (in.now_s - in.last_odometry_s > config.odometry_timeout_s) return WatchdogVerdict::StaleOdometry;
-  if (in.now_s - in.last_cloud_s > config.cloud_timeout_s) return WatchdogVerdict::StaleClouds;
-  if (in.replan_pending && in.replan_wall_age_s > config.planner_timeout_s)
-    return WatchdogVerdict::PlannerTimeout;
-  return WatchdogVerdict::Ok;
-}
-
-double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& mapped, const RobotBody& body,
-                         double fail_safe_distance_m, double brake_mps2) {
-  const auto nearest = mapped.nearestObstacle(p);
-  const Vec3 heading = next - p;
-  if (!(brake_mps2 > 0.0) || !nearest || heading.norm() < 1e-6 || (nearest->point - p).norm() < 1e-6)
-    return std::numeric_limits<double>::infinity();
-  // The commanded heading only. Capping by the vehicle's own velocity as well (it lags its
-  // commands in turns) slows it beside movers' mapped points too, in their way: the one sweep
-  // that tried it had movers hit 2 of its first 3 flights (docs/fly/README.md).
-  const double toward = heading.normalized().dot((nearest->point - p).normalized());
-  if (toward <= 0.0) return std::numeric_limits<double>::infinity();
-  const double room = std::max(0.0, mapped.clearance(p, body) - fail_safe_distance_m);
-  // The floor lets a vehicle at the fail-safe distance still creep along its path.
-  return std::max(0.2, std::sqrt(2.0 * brake_mps2 * room) / toward);
 }
 
 PointCloud transformToWorld(const PointCloud& sensor_frame, const Pose& sensor_pose) {
@@ -265,7 +225,7 @@ struct Executive::Impl {
   std::vector<ExecEvent> events;
   std::vector<TrajectorySample> trajectory;  // odometry thread
   std::vector<CommandSample> commands;       // command thread
-  std::vector<ReplanRecord> replans;         // estimator thread
+  ReplanTracker replans;                     // estimator thread
   std::size_t planner_failures = 0;          // estimator thread
 
   std::optional<TrajectoryEstimator> estimator;  // estimator thread (after take-off)
@@ -460,21 +420,11 @@ struct Executive::Impl {
     target = t;
   }
 
-  // The escape target: back along the flown path (known free, and for an obstacle crossing
-  // the path, across its motion rather than ahead of it), bent away from the nearest mapped
-  // obstacle, at escape speed.
+  // Back away from the nearest obstacle at escape speed (safety.hpp: escapeTarget).
   void publishEscape(const Vec3& p, const ObstacleQueryPtr& snapshot, const std::deque<Vec3>& flown) {
     CommandTarget t;
-    Vec3 dir = Vec3::Zero();
-    for (auto it = flown.rbegin(); it != flown.rend(); ++it)
-      if ((*it - p).norm() >= 1.0) {
-        dir = (*it - p).normalized();
-        break;
-      }
-    const auto nearest = snapshot ? snapshot->nearestObstacle(p) : std::nullopt;
-    if (nearest && (p - nearest->point).norm() > 1e-6) dir += 0.5 * (p - nearest->point).normalized();
-    if (dir.norm() > 1e-6) {
-      t.next = p + dir.normalized();
+    if (const auto next = escapeTarget(p, snapshot.get(), flown)) {
+      t.next = *next;
       t.hold = false;
       t.speed_limit_mps = config.escape_speed_mps;
     }
@@ -516,13 +466,6 @@ struct Executive::Impl {
     double retry_at = -1e300;
     bool emergency_until_clear = false;
     int consecutive_failures = 0;
-    WallClock::time_point detected_wall{};  // the request in flight was made
-    // The open conflict was first found (kept through failed attempts and their retries; ends
-    // with a T_online in use, or when the conflict is gone without one).
-    WallClock::time_point conflict_since{};
-    bool conflict_open = false;
-    std::optional<ReplanRequest> in_flight;
-    std::size_t solved_replans = 0;
     std::deque<Vec3> flown;  // recent positions, 0.25 m apart, for the escape direction
     double last_clearance = std::numeric_limits<double>::infinity(), last_clearance_s = 0.0;
 
@@ -571,40 +514,25 @@ struct Executive::Impl {
         result.swap(plan_result);
       }
       const std::optional<Odometry> odom = currentPose();
-      if (result && in_flight && result->first == in_flight->id) {
-        const WallClock::time_point answered = WallClock::now();
-        const double request_ms = 1e3 * wallSeconds(detected_wall, answered);
-        const double latency_ms = 1e3 * wallSeconds(conflict_open ? conflict_since : detected_wall, answered);
-        const double planner_ms = 1e3 * result->second.planner_time_s;
-        ReplanRecord record;
-        record.id = result->first;
-        record.t_s = now;
-        record.solved = result->second.solved;
-        record.path = result->second.path;
-        record.planner_time_ms = planner_ms;
-        const Vec3 here = odom ? odom->pose.position : in_flight->start;
-        if (result->second.solved && est.applyReplan(result->first, result->second.path, here)) {
-          record.latency_ms = latency_ms;
-          record.request_latency_ms = request_ms;
-          conflict_open = false;
+      if (result && replans.isAnswer(result->first)) {
+        const ReplanOutcome& outcome = result->second;
+        const Vec3 here = odom ? odom->pose.position : replans.inFlight()->start;
+        const bool applied = outcome.solved && est.applyReplan(result->first, outcome.path, here);
+        if (!applied) est.replanFailed(result->first);
+        const ReplanRecord& record = replans.answered(outcome, applied, now, WallClock::now());
+        if (applied) {
           consecutive_failures = 0;
-          ++solved_replans;
           event("replan",
-                "id " + std::to_string(result->first) + ", " + std::to_string(result->second.path.size()) +
-                    " points" + (result->second.solved_by.empty() ? "" : ", by " + result->second.solved_by) +
-                    ", margin " + std::to_string(result->second.margin_m) + " m" + ", call " +
-                    std::to_string(1e3 * result->second.call_time_s) + " ms",
-                latency_ms, planner_ms);
+                "id " + std::to_string(record.id) + ", " + std::to_string(outcome.path.size()) + " points" +
+                    (outcome.solved_by.empty() ? "" : ", by " + outcome.solved_by) + ", margin " +
+                    std::to_string(outcome.margin_m) + " m" + ", call " +
+                    std::to_string(1e3 * outcome.call_time_s) + " ms",
+                record.latency_ms, record.planner_time_ms);
           if (state.load() == ExecState::Replanning) setState(ExecState::Following, "new T_online in use");
         } else {
-          est.replanFailed(result->first);
-          record.solved = false;
-          failure("planner: " +
-                      (result->second.message.empty() ? std::string("no solution") : result->second.message),
+          failure("planner: " + (outcome.message.empty() ? std::string("no solution") : outcome.message),
                   now);
         }
-        replans.push_back(std::move(record));
-        in_flight.reset();
       }
       if (state.load() == ExecState::Failed) continue;
 
@@ -614,19 +542,16 @@ struct Executive::Impl {
       w.now_s = now;
       w.last_odometry_s = odom ? odom->stamp_s : -1e300;
       w.last_cloud_s = last_cloud_s;
-      w.replan_pending = in_flight.has_value();
-      w.replan_wall_age_s = in_flight ? wallSeconds(detected_wall, WallClock::now()) : 0.0;
+      w.replan_pending = replans.inFlight().has_value();
+      w.replan_wall_age_s = replans.inFlightAgeS(WallClock::now());
       if (odom && snapshot) w.clearance_m = snapshot->clearance(odom->pose.position, config.estimator.body);
       WatchdogVerdict verdict = checkWatchdog(w, config);
       // An obstacle closing in faster than the vehicle moves (a mover): evade before contact.
-      if (verdict == WatchdogVerdict::Ok && odom && std::isfinite(w.clearance_m) &&
-          std::isfinite(last_clearance) && config.evade_time_to_contact_s > 0.0 && now > last_clearance_s) {
-        const double closing = (last_clearance - w.clearance_m) / (now - last_clearance_s) -
-                               odom->velocity_mps.norm();  // what the vehicle's own motion cannot explain
-        if (closing > 0.3 && w.clearance_m < closing * config.evade_time_to_contact_s) {
-          verdict = WatchdogVerdict::FailSafe;
-          w.clearance_m = std::min(w.clearance_m, config.fail_safe_distance_m);  // also gates the exit
-        }
+      if (verdict == WatchdogVerdict::Ok && odom &&
+          closingIn(last_clearance, w.clearance_m, now - last_clearance_s, odom->velocity_mps.norm(),
+                    config.evade_time_to_contact_s)) {
+        verdict = WatchdogVerdict::FailSafe;
+        w.clearance_m = std::min(w.clearance_m, config.fail_safe_distance_m);  // also gates the exit
       }
       last_clearance = odom && snapshot ? snapshot->clearance(odom->pose.position, config.estimator.body)
                                         : std::numeric_limits<double>::infinity();
@@ -654,7 +579,7 @@ struct Executive::Impl {
           continue;
         }
         if (state.load() == ExecState::Evading)
-          setState(in_flight ? ExecState::Replanning : ExecState::Following, "mover passed");
+          setState(replans.inFlight() ? ExecState::Replanning : ExecState::Following, "mover passed");
       }
       if (verdict == WatchdogVerdict::FailSafe) {
         if (state.load() != ExecState::EmergencyStop)
@@ -681,9 +606,8 @@ struct Executive::Impl {
         publishTarget(true);
         continue;
       }
-      if (verdict == WatchdogVerdict::PlannerTimeout && in_flight) {
-        est.replanFailed(in_flight->id);  // its late answer will be ignored as stale
-        in_flight.reset();
+      if (verdict == WatchdogVerdict::PlannerTimeout && replans.inFlight()) {
+        est.replanFailed(replans.abandon());  // its late answer will be ignored as stale
         failure("planner timeout", now);
         if (state.load() == ExecState::Failed) continue;
       }
@@ -707,7 +631,7 @@ struct Executive::Impl {
       const bool may_request = now >= retry_at;
       const ObstacleQuery* checked = may_request || est.replanPending() ? snapshot.get() : nullptr;
       const EstimatorUpdate update = est.update(p, checked);
-      if (checked && !update.conflict && !in_flight) conflict_open = false;
+      if (checked && !update.conflict) replans.conflictGone();
       if (update.done) {
         publishTarget(true);
         finish(ExecState::Done, "goal reached");
@@ -719,12 +643,7 @@ struct Executive::Impl {
         continue;
       }
       if (update.request) {
-        in_flight = update.request;
-        detected_wall = WallClock::now();
-        if (!conflict_open) {
-          conflict_since = detected_wall;
-          conflict_open = true;
-        }
+        replans.posted(*update.request, WallClock::now());
         event("conflict", "obstacle " + std::to_string(update.conflict_distance_m) +
                               " m ahead on T_online (" + conflictCause(update, *mapped) + "); request " +
                               std::to_string(update.request->id));
@@ -755,7 +674,7 @@ struct Executive::Impl {
 
       if (progress && now >= next_progress) {
         next_progress = now + 1.0;
-        progress(Progress{now, est.distanceToGo(p), solved_replans, s});
+        progress(Progress{now, est.distanceToGo(p), replans.applied(), s});
       }
     }
   }
@@ -837,7 +756,7 @@ struct Executive::Impl {
     }
     result.trajectory = std::move(trajectory);
     result.commands = std::move(commands);
-    result.replans = std::move(replans);
+    result.replans = replans.takeRecords();
     result.clouds = clouds;
     result.planner_failures = planner_failures;
     return result;

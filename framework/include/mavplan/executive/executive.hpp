@@ -5,6 +5,7 @@
 #include <mavplan/drone.hpp>
 #include <mavplan/executive/command_generator.hpp>
 #include <mavplan/executive/motion_tracker.hpp>
+#include <mavplan/executive/safety.hpp>
 #include <mavplan/executive/trajectory_estimator.hpp>
 #include <mavplan/map.hpp>
 
@@ -136,28 +137,6 @@ struct Progress {
   std::size_t replans = 0;
   ExecState state = ExecState::Idle;
 };
-
-// The safety watchdog as a pure function (the estimator thread applies it every cycle).
-enum class WatchdogVerdict { Ok, StaleOdometry, StaleClouds, PlannerTimeout, FailSafe };
-const char* toString(WatchdogVerdict verdict);
-struct WatchdogInput {
-  double now_s = 0.0;
-  double last_odometry_s = -1e300;
-  double last_cloud_s = -1e300;
-  bool replan_pending = false;
-  double replan_wall_age_s = 0.0;
-  double clearance_m = std::numeric_limits<double>::infinity();  // mapped obstacles to the body
-};
-// Most severe first: fail-safe, stale odometry, stale clouds, planner timeout.
-WatchdogVerdict checkWatchdog(const WatchdogInput& input, const ExecutiveConfig& config);
-
-// The fastest a vehicle at p may head toward `next` and still stop, braking at brake_mps2,
-// before the nearest obstacle in `mapped` is fail_safe_distance_m from `body` (infinity: no
-// cap). Only the heading's component toward that obstacle counts: flying past or away from it
-// is not capped; floor 0.2 m/s. A path planned with the margin rarely needs it; a vehicle that
-// had to plan from inside the margin, or drifts, does.
-double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& mapped, const RobotBody& body,
-                         double fail_safe_distance_m, double brake_mps2);
 
 class Executive {
  public:

@@ -1,0 +1,73 @@
+#include <mavplan/executive/executive.hpp>
+#include <mavplan/executive/safety.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace mavplan::executive {
+
+const char* toString(WatchdogVerdict verdict) {
+  switch (verdict) {
+    case WatchdogVerdict::Ok:
+      return "ok";
+    case WatchdogVerdict::StaleOdometry:
+      return "stale_odometry";
+    case WatchdogVerdict::StaleClouds:
+      return "stale_clouds";
+    case WatchdogVerdict::PlannerTimeout:
+      return "planner_timeout";
+    case WatchdogVerdict::FailSafe:
+      return "fail_safe";
+  }
+  return "unknown";
+}
+
+WatchdogVerdict checkWatchdog(const WatchdogInput& in, const ExecutiveConfig& config) {
+  if (in.clearance_m < config.fail_safe_distance_m) return WatchdogVerdict::FailSafe;
+  if (in.now_s - in.last_odometry_s > config.odometry_timeout_s) return WatchdogVerdict::StaleOdometry;
+  if (in.now_s - in.last_cloud_s > config.cloud_timeout_s) return WatchdogVerdict::StaleClouds;
+  if (in.replan_pending && in.replan_wall_age_s > config.planner_timeout_s)
+    return WatchdogVerdict::PlannerTimeout;
+  return WatchdogVerdict::Ok;
+}
+
+double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& mapped, const RobotBody& body,
+                         double fail_safe_distance_m, double brake_mps2) {
+  const auto nearest = mapped.nearestObstacle(p);
+  const Vec3 heading = next - p;
+  if (!(brake_mps2 > 0.0) || !nearest || heading.norm() < 1e-6 || (nearest->point - p).norm() < 1e-6)
+    return std::numeric_limits<double>::infinity();
+  // The commanded heading only. Capping by the vehicle's own velocity as well (it lags its
+  // commands in turns) slows it beside movers' mapped points too, in their way: the one sweep
+  // that tried it had movers hit 2 of its first 3 flights (docs/fly/README.md).
+  const double toward = heading.normalized().dot((nearest->point - p).normalized());
+  if (toward <= 0.0) return std::numeric_limits<double>::infinity();
+  const double room = std::max(0.0, mapped.clearance(p, body) - fail_safe_distance_m);
+  // The floor lets a vehicle at the fail-safe distance still creep along its path.
+  return std::max(0.2, std::sqrt(2.0 * brake_mps2 * room) / toward);
+}
+
+std::optional<Vec3> escapeTarget(const Vec3& p, const ObstacleQuery* mapped, const std::deque<Vec3>& flown) {
+  Vec3 dir = Vec3::Zero();
+  for (auto it = flown.rbegin(); it != flown.rend(); ++it)
+    if ((*it - p).norm() >= 1.0) {
+      dir = (*it - p).normalized();
+      break;
+    }
+  const auto nearest = mapped ? mapped->nearestObstacle(p) : std::nullopt;
+  if (nearest && (p - nearest->point).norm() > 1e-6) dir += 0.5 * (p - nearest->point).normalized();
+  if (dir.norm() <= 1e-6) return std::nullopt;
+  return Vec3(p + dir.normalized());
+}
+
+bool closingIn(double last_clearance_m, double clearance_m, double dt_s, double own_speed_mps,
+               double time_to_contact_s) {
+  if (!(dt_s > 0.0) || !std::isfinite(last_clearance_m) || !std::isfinite(clearance_m) ||
+      !(time_to_contact_s > 0.0))
+    return false;
+  // What the vehicle's own motion cannot explain.
+  const double closing = (last_clearance_m - clearance_m) / dt_s - own_speed_mps;
+  return closing > 0.3 && clearance_m < closing * time_to_contact_s;
+}
+
+}  // namespace mavplan::executive

@@ -1,0 +1,50 @@
+#pragma once
+// The executive's safety layer as pure functions (no threads, no state of their own): the
+// watchdog, the braking-distance speed cap, the escape target and the closing-in test. The
+// estimator thread applies them every cycle; evasion of tracked movers is chooseEvasion()
+// (motion_tracker.hpp).
+#include <mavplan/obstacle_query.hpp>
+
+#include <deque>
+#include <limits>
+#include <optional>
+
+namespace mavplan::executive {
+
+struct ExecutiveConfig;
+
+// Most severe first: fail-safe, stale odometry, stale clouds, planner timeout.
+enum class WatchdogVerdict { Ok, StaleOdometry, StaleClouds, PlannerTimeout, FailSafe };
+const char* toString(WatchdogVerdict verdict);
+
+struct WatchdogInput {
+  double now_s = 0.0;
+  double last_odometry_s = -1e300;
+  double last_cloud_s = -1e300;
+  bool replan_pending = false;
+  double replan_wall_age_s = 0.0;
+  double clearance_m = std::numeric_limits<double>::infinity();  // mapped obstacles to the body
+};
+WatchdogVerdict checkWatchdog(const WatchdogInput& input, const ExecutiveConfig& config);
+
+// The fastest a vehicle at p may head toward `next` and still stop, braking at brake_mps2,
+// before the nearest obstacle in `mapped` is fail_safe_distance_m from `body` (infinity: no
+// cap). Only the heading's component toward that obstacle counts: flying past or away from it
+// is not capped; floor 0.2 m/s. A path planned with the margin rarely needs it; a vehicle that
+// had to plan from inside the margin, or drifts, does.
+double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& mapped, const RobotBody& body,
+                         double fail_safe_distance_m, double brake_mps2);
+
+// Where to back away to from p: back along the flown path (known free, and for an obstacle
+// crossing the path, across its motion rather than ahead of it), bent away from the nearest
+// obstacle of `mapped` (may be null), 1 m out. None when there is no direction to go.
+// `flown`: recent positions, oldest first.
+std::optional<Vec3> escapeTarget(const Vec3& p, const ObstacleQuery* mapped, const std::deque<Vec3>& flown);
+
+// A mapped obstacle closing in faster than the vehicle's own speed explains (a mover the
+// tracker missed), due to touch within time_to_contact_s: clearance went from
+// last_clearance_m (dt_s ago) to clearance_m.
+bool closingIn(double last_clearance_m, double clearance_m, double dt_s, double own_speed_mps,
+               double time_to_contact_s);
+
+}  // namespace mavplan::executive
