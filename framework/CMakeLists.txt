@@ -10,6 +10,7 @@ add_library(mavplan_framework SHARED
   src/smoothing.cpp
   src/path_metrics.cpp
   src/solve.cpp
+  src/shapes.cpp
   src/ompl_collision.cpp
   src/params.cpp
   src/planning.cpp
@@ -63,7 +64,7 @@ install(TARGETS mavplan RUNTIME DESTINATION ${MAVPLAN_INSTALL_BINDIR})
 add_subdirectory(perception)
 add_subdirectory(executive)
 # `mavplan fly` (the replanning executive, issue 5).
-target_sources(mavplan PRIVATE cli/cmd_fly.cpp)
+target_sources(mavplan PRIVATE cli/cmd_fly.cpp cli/cmd_settings.cpp)
 target_link_libraries(mavplan PRIVATE mavplan_executive)
 mavplan_install_library(mavplan_executive)  # the installed CLI needs it (idempotent)
 # The mapping benchmark (kind: mapping): a library so `mavplan bench` can dispatch to it, and a

@@ -1,5 +1,7 @@
 // Moving-obstacle clustering, tracking, prediction and evasion (pure logic, no threads).
 #include <mavplan/executive/motion_tracker.hpp>
+#include <mavplan/executive/predicted_obstacles.hpp>
+#include <mavplan/executive/safety.hpp>
 
 #include <gtest/gtest.h>
 

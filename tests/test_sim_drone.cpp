@@ -148,13 +148,13 @@ TEST(SimDrone, FlyingIntoABoxIsACollision) {
   drone.start();
   ASSERT_TRUE(drone.arm());
   ASSERT_TRUE(drone.takeOff(2.0));
-  EXPECT_EQ(drone.groundTruth()->collisions, 0u);
-  EXPECT_GT(drone.groundTruth()->min_clearance_m, 0.5);
+  EXPECT_EQ(drone.groundTruth().collisions, 0u);
+  EXPECT_GT(drone.groundTruth().min_clearance_m, 0.5);
   // Into the box (x from 2 to 6), however slowly the machine lets the commands go out.
   for (int i = 0; i < 40 && drone.trueState().position.x() < 3.5; ++i) fly(drone, Vec3(1.5, 0, 0), 0.5);
   ASSERT_GE(drone.trueState().position.x(), 3.5);
   fly(drone, Vec3(0, 0, 0), 1.0);  // stop inside it
-  const GroundTruth truth = *drone.groundTruth();
+  const GroundTruth truth = drone.groundTruth();
   EXPECT_GE(truth.collisions, 1u);
   EXPECT_LE(truth.clearance_m, 0.0);
   EXPECT_LE(truth.min_clearance_m, 0.0);
@@ -217,7 +217,7 @@ TEST(SimDrone, WorldSketchRecordsMovingTracks) {
   SimDrone drone(fastConfig(), w);
   drone.start();
   sleepUntilSim(drone, drone.clock()->now_s() + 2.0);
-  const WorldSketch sketch = *drone.worldSketch();
+  const WorldSketch sketch = drone.worldSketch();
   drone.stop();
   ASSERT_EQ(sketch.static_obstacles.size(), 1u);
   EXPECT_EQ(sketch.static_obstacles[0].type, WorldSketch::Shape::Type::Cylinder);
@@ -295,11 +295,13 @@ TEST(SimDrone, LoadsThroughThePluginCatalog) {
     points = 0;
     EXPECT_TRUE(cv.wait_for(lock, std::chrono::seconds(60), [&] { return points > 0; }));
   }
-  const WorldSketch sketch = *drone->worldSketch();
+  // The simulator's truth, discovered as the mission runner does (a real vehicle has none).
+  const auto* truth = dynamic_cast<const SimulationTruth*>(drone.get());
+  ASSERT_NE(truth, nullptr);
+  const WorldSketch sketch = truth->worldSketch();
   EXPECT_EQ(sketch.moving_obstacles.size(), 3u);
   EXPECT_GT(sketch.static_obstacles.size(), 50u);
-  ASSERT_TRUE(drone->groundTruth().has_value());
-  EXPECT_EQ(drone->groundTruth()->collisions, 0u);
+  EXPECT_EQ(truth->groundTruth().collisions, 0u);
   drone->stop();
   drone.reset();  // before the catalog and its libraries
 

@@ -102,9 +102,9 @@ MissionBench loadMissionBench(const std::string& path, std::vector<Flight>& flig
   if (root.has("speed")) b.speed = root.required("speed").asDouble(1e-3, 1e4);
   b.timeout_s = root.getDouble("timeout_s", 600.0, 1.0, 1e6);
 
-  const PluginCatalog catalog;
+  const auto catalog = std::make_shared<const PluginCatalog>();  // one for every mission of the bench
   for (const std::string& type : b.maps) {
-    const auto known = catalog.types(PluginKind::Map);
+    const auto known = catalog->types(PluginKind::Map);
     if (std::find(known.begin(), known.end(), type) == known.end())
       throw ConfigError(root.required("maps").where() + ": unknown map type '" + type +
                         "' (known: " + joined(known) + ")");
@@ -113,7 +113,7 @@ MissionBench loadMissionBench(const std::string& path, std::vector<Flight>& flig
   for (std::size_t mi = 0; mi < b.missions.size(); ++mi) {
     if (!fs::exists(b.missions[mi]))
       throw ConfigError(missions.elements()[mi].where() + ": mission file not found: " + b.missions[mi]);
-    const executive::MissionSpec spec = executive::loadMission(b.missions[mi]);
+    const executive::MissionSpec spec = executive::loadMission(b.missions[mi], catalog);
     b.mission_names.push_back(spec.name);
     const std::string reg_file =
         spec.planners_file.empty() ? PlannerRegistry::defaultFile() : spec.planners_file;

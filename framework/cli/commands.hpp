@@ -15,5 +15,6 @@ void addPlanCommand(CLI::App& app, Action& run);
 void addGenerateCommand(CLI::App& app, Action& run);
 void addBenchCommand(CLI::App& app, Action& run);
 void addFlyCommand(CLI::App& app, Action& run);
+void addSettingsCommand(CLI::App& app, Action& run);
 
 }  // namespace mavplan::cli

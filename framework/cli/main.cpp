@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   mavplan::cli::addGenerateCommand(app, run);
   mavplan::cli::addBenchCommand(app, run);
   mavplan::cli::addFlyCommand(app, run);
+  mavplan::cli::addSettingsCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

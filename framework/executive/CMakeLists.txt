@@ -6,10 +6,14 @@ add_library(mavplan_executive SHARED
   command_generator.cpp
   executive.cpp
   safety.cpp
+  state_machine.cpp
   replan_tracker.cpp
   replanner.cpp
   motion_tracker.cpp
+  predicted_obstacles.cpp
+  evasion.cpp
   mission.cpp
+  mission_settings.cpp
   mission_output.cpp
 )
 add_library(mavplan::executive ALIAS mavplan_executive)

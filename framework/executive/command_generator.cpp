@@ -7,24 +7,6 @@
 
 namespace mavplan::executive {
 
-namespace {
-void requirePositive(double value, const char* name) {
-  if (!(std::isfinite(value) && value > 0.0))
-    throw std::invalid_argument(std::string("controller: ") + name + " must be a positive number, got " +
-                                std::to_string(value));
-}
-}  // namespace
-
-void ControllerConfig::validate() const {
-  requirePositive(max_speed_mps, "max_speed_mps");
-  requirePositive(max_accel_mps2, "max_accel_mps2");
-  requirePositive(max_yaw_rate_rps, "max_yaw_rate_rps");
-  requirePositive(yaw_gain_per_s, "yaw_gain_per_s");
-  requirePositive(command_rate_hz, "command_rate_hz");
-  if (!(std::isfinite(min_yaw_speed_mps) && min_yaw_speed_mps >= 0.0))
-    throw std::invalid_argument("controller: min_yaw_speed_mps must be >= 0");
-}
-
 double wrapAngle(double a) {
   a = std::fmod(a + M_PI, 2.0 * M_PI);
   if (a <= 0.0) a += 2.0 * M_PI;

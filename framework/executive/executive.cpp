@@ -3,38 +3,44 @@
 // Threading protocol
 // ------------------
 // Threads (all started by run(), all joined before run() returns):
-//   cloud      waits on `cloud_cv_` for the latest cloud deposited by the drone's cloud
+//   cloud      waits on `cloud_in` for the latest cloud deposited by the drone's cloud
 //              callback, runs the CloudProcessor (perception pipeline) and inserts the result
 //              into the map. It is the map's only writer; everyone else reads map->snapshot()
 //              (immutable, see map.hpp). Publishes `last_cloud_s_` (atomic) and `clouds_`.
 //              With `motion.enabled` it also owns the MotionTracker (fed the raw scan) and
-//              publishes the tracked movers to the estimator (`movers`, latest wins, under
-//              `movers_mutex`).
+//              publishes the tracked movers to the estimator (`movers`).
 //   odometry   wakes at odometry_rate_hz on the drone's clock, copies the latest odometry
-//              deposited by the drone's odometry callback into P_current (`pose_`, under
-//              `pose_mutex_`) and records the flown trajectory (owned by this thread).
+//              deposited by the drone's odometry callback (`odom_in`) into P_current (`pose`)
+//              and records the flown trajectory (owned by this thread).
 //   estimator  wakes at estimator_rate_hz (or early when the planner posts a result), owns the
-//              TrajectoryEstimator, the state machine and the watchdog. It is the only writer
-//              of `state_` (atomic, read anywhere) and of the command target (`target_`, under
-//              `target_mutex_`); it posts replan requests and takes results (`plan_mutex_`).
+//              TrajectoryEstimator, the state machine's memory (state_machine.hpp: each cycle
+//              gathers inputs, step() decides, the thread carries the command out), the
+//              watchdog inputs and the ReplanTracker. It is the only writer of `state_`
+//              (atomic, read anywhere) after take-off and of the command target (`target`);
+//              it posts replan requests (`plan_request`) and takes results (`plan_result`).
 //              Movers are evaded here (state `evading`) and wrapped into each cycle's snapshot
 //              (predictMovers) before the conflict check; the planner gets the same snapshot
 //              with each mover plan_margin_m wider.
-//   planner    waits on `plan_cv_` for a request, plans on the request's map snapshot without
+//   planner    waits on `plan_request`, plans on the request's map snapshot without
 //              holding any lock, posts the outcome and notifies the estimator.
 //   command    wakes at command_rate_hz on the drone's clock, whatever the planner does: reads
 //              P_current and the command target, computes a velocity + yaw-rate command
 //              (CommandGenerator, owned by this thread) and sends it; records the commands.
 //              It holds position on its own when odometry is stale (a second safety layer).
-// Data moves through latest-wins slots (a std::optional under a mutex: a new value overwrites
-// an unread one, so a slow consumer never builds a queue), condition variables for waking, and
-// atomics for flags and stamps. No lock is held while calling the drone, the map, the pipeline
-// or the planner. Every wait is a condition-variable wait (Clock::waitUntil for periodic
-// threads); requestStop() sets `stop_` under each mutex and notifies each cv, so no wake-up is
-// lost. The event log is the one structure written by several threads: append-only under
+// Data moves through latest-wins slots (LatestSlot, latest_slot.hpp: a new value overwrites an
+// unread one, so a slow consumer never builds a queue; the waiting readers wake on a put or on
+// close()), a timer condition variable for the periodic threads, the estimator's wake-up (a
+// planner result), and atomics for flags and stamps. No lock is held while calling the drone, the map, the
+// pipeline or the planner. Every wait is a condition-variable wait (Clock::waitUntil for periodic threads);
+// requestStop() sets `stop_` under each mutex and notifies each cv, and closes the slots threads wait on, so
+// no wake-up is lost. The event log is the one structure written by several threads: append-only under
 // `events_mutex_`.
 #include <mavplan/executive/executive.hpp>
+#include <mavplan/executive/predicted_obstacles.hpp>
 #include <mavplan/executive/replan_tracker.hpp>
+#include <mavplan/executive/safety.hpp>
+#include <mavplan/executive/state_machine.hpp>
+#include <mavplan/latest_slot.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -76,50 +82,11 @@ const char* toString(ExecState state) {
 }
 
 namespace {
-void requirePositive(double value, const char* name) {
-  if (!(std::isfinite(value) && value > 0.0))
-    throw std::invalid_argument(std::string("executive: ") + name + " must be a positive number, got " +
-                                std::to_string(value));
-}
 using WallClock = std::chrono::steady_clock;
 double wallSeconds(WallClock::time_point a, WallClock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 }  // namespace
-
-void ExecutiveConfig::validate() const {
-  estimator.validate();
-  controller.validate();
-  motion.validate();
-  requirePositive(odometry_rate_hz, "odometry_rate_hz");
-  requirePositive(estimator_rate_hz, "estimator_rate_hz");
-  requirePositive(keep_flying_min_distance_m, "keep_flying_min_distance_m");
-  requirePositive(escape_speed_mps, "escape_speed_mps");
-  if (!(std::isfinite(clearance_brake_mps2) && clearance_brake_mps2 >= 0.0))
-    throw std::invalid_argument("executive: clearance_brake_mps2 must be >= 0");
-  if (!(std::isfinite(evade_time_to_contact_s) && evade_time_to_contact_s >= 0.0))
-    throw std::invalid_argument("executive: evade_time_to_contact_s must be >= 0");
-  requirePositive(odometry_timeout_s, "odometry_timeout_s");
-  requirePositive(cloud_timeout_s, "cloud_timeout_s");
-  requirePositive(planner_timeout_s, "planner_timeout_s");
-  requirePositive(retry_delay_s, "retry_delay_s");
-  requirePositive(mission_timeout_s, "mission_timeout_s");
-  requirePositive(first_odometry_timeout_s, "first_odometry_timeout_s");
-  if (!(std::isfinite(fail_safe_distance_m) && fail_safe_distance_m >= 0.0))
-    throw std::invalid_argument("executive: fail_safe_distance_m must be >= 0");
-  // Planned paths keep safety_margin_m; a fail-safe at or above it would fire on them and loop.
-  if (fail_safe_distance_m >= estimator.safety_margin_m && fail_safe_distance_m > 0.0)
-    throw std::invalid_argument("executive: fail_safe_distance_m (" + std::to_string(fail_safe_distance_m) +
-                                ") must be smaller than estimator.safety_margin_m (" +
-                                std::to_string(estimator.safety_margin_m) + ")");
-  if (backoff_after_failures < 0)
-    throw std::invalid_argument("executive: backoff_after_failures must be >= 0");
-  requirePositive(backoff_s, "backoff_s");
-  if (max_consecutive_failures < 1)
-    throw std::invalid_argument("executive: max_consecutive_failures must be >= 1");
-  if (!std::isnan(takeoff_altitude_m) && !(std::isfinite(takeoff_altitude_m) && takeoff_altitude_m > 0.0))
-    throw std::invalid_argument("executive: takeoff_altitude_m must be > 0");
-}
 
 PointCloud transformToWorld(const PointCloud& sensor_frame, const Pose& sensor_pose) {
   PointCloud out;
@@ -164,37 +131,21 @@ struct Executive::Impl {
   std::atomic<ExecState> state{
       ExecState::Idle};  // written by run() before/after the threads, then the estimator
 
-  // --- drone callbacks -> odometry thread (latest wins)
-  std::mutex odom_in_mutex;
-  std::condition_variable odom_in_cv;  // also the odometry thread's timer
-  std::optional<Odometry> odom_in;
-  bool odom_seen = false;  // guarded by odom_in_mutex
-
-  // --- odometry thread -> everyone: P_current
-  mutable std::mutex pose_mutex;
-  std::optional<Odometry> pose;  // latest odometry taken by the odometry thread
-
-  // --- drone callbacks -> cloud thread (latest wins)
-  std::mutex cloud_mutex;
-  std::condition_variable cloud_cv;
-  std::optional<std::pair<PointCloud, Pose>> cloud_in;
+  // Hand-offs between threads, each a latest-wins slot (latest_slot.hpp): writer -> reader.
+  LatestSlot<Odometry> odom_in;  // drone callback -> odometry thread (and run()'s first wait)
+  LatestSlot<Odometry> pose;     // odometry thread -> everyone: P_current
+  LatestSlot<std::pair<PointCloud, Pose>> cloud_in;  // drone callback -> cloud thread
   std::atomic<double> last_cloud_s{-1e300};
   std::atomic<bool> map_ready{false};
   std::atomic<std::size_t> clouds{0};
 
-  // --- cloud thread (owns the tracker) -> estimator: the tracked movers (latest wins)
-  std::mutex movers_mutex;
-  std::vector<MovingObstacle> movers;
-
-  // --- estimator <-> planner
-  std::mutex plan_mutex;
-  std::condition_variable plan_cv;
+  LatestSlot<std::vector<MovingObstacle>> movers;  // cloud thread (owns the tracker) -> estimator
   struct Job {
     ReplanRequest request;
     ObstacleQueryPtr snapshot;
   };
-  std::optional<Job> plan_request;
-  std::optional<std::pair<std::uint64_t, ReplanOutcome>> plan_result;
+  LatestSlot<Job> plan_request;                                     // estimator -> planner
+  LatestSlot<std::pair<std::uint64_t, ReplanOutcome>> plan_result;  // planner -> estimator
 
   // --- estimator timer (woken early by planner results)
   std::mutex est_mutex;
@@ -208,12 +159,11 @@ struct Executive::Impl {
     bool final_target = false;
     double speed_limit_mps = 1e300;
   };
-  std::mutex target_mutex;
-  CommandTarget target;
+  LatestSlot<CommandTarget> target{CommandTarget{}};  // estimator -> command thread
 
-  // --- command timer / odometry timer
-  std::mutex cmd_mutex;
-  std::condition_variable cmd_cv;
+  // --- the periodic threads' timer (odometry, command): woken only by requestStop()
+  std::mutex timer_mutex;
+  std::condition_variable timer_cv;
 
   // --- run() waits for the end
   std::mutex end_mutex;
@@ -261,32 +211,24 @@ struct Executive::Impl {
       stop = true;
       cv.notify_all();
     };
-    wake(odom_in_mutex, odom_in_cv);
-    wake(cloud_mutex, cloud_cv);
-    wake(plan_mutex, plan_cv);
+    odom_in.close();
+    cloud_in.close();
+    plan_request.close();
     wake(est_mutex, est_cv);
-    wake(cmd_mutex, cmd_cv);
+    wake(timer_mutex, timer_cv);
     wake(end_mutex, end_cv);
   }
 
-  std::optional<Odometry> currentPose() const {
-    std::lock_guard<std::mutex> lock(pose_mutex);
-    return pose;
-  }
+  std::optional<Odometry> currentPose() const { return pose.latest(); }
 
   // ---------------------------------------------------------------- cloud thread
   void cloudLoop() {
     std::optional<MotionTracker> tracker;
     if (config.motion.enabled) tracker.emplace(config.motion);
     while (true) {
-      std::pair<PointCloud, Pose> item;
-      {
-        std::unique_lock<std::mutex> lock(cloud_mutex);
-        cloud_cv.wait(lock, [&] { return stop.load() || cloud_in.has_value(); });
-        if (stop) return;
-        item = std::move(*cloud_in);
-        cloud_in.reset();
-      }
+      std::optional<std::pair<PointCloud, Pose>> taken = cloud_in.waitTake();
+      if (!taken || stop) return;
+      std::pair<PointCloud, Pose>& item = *taken;
       try {
         const PointCloud world = processor(item.first, item.second);
         map->insert(world, item.second);
@@ -294,9 +236,7 @@ struct Executive::Impl {
           // The raw scan, not the processed cloud: that one merges scans (smearing movers)
           // and is cropped to the avoid zone (too late to see a mover coming).
           tracker->update(transformToWorld(item.first, item.second), item.second.position);
-          std::vector<MovingObstacle> m = tracker->movers();
-          std::lock_guard<std::mutex> lock(movers_mutex);
-          movers = std::move(m);
+          movers.put(tracker->movers());
         }
         map_ready = true;
         ++clouds;
@@ -312,21 +252,16 @@ struct Executive::Impl {
     const double period = 1.0 / config.odometry_rate_hz;
     double next = clock->now_s();
     while (!stop) {
-      std::optional<Odometry> latest;
       {
-        std::unique_lock<std::mutex> lock(odom_in_mutex);
-        if (clock->waitUntil(odom_in_cv, lock, next, [&] { return stop.load(); })) return;
-        latest = odom_in;
-        odom_in.reset();
+        std::unique_lock<std::mutex> lock(timer_mutex);
+        if (clock->waitUntil(timer_cv, lock, next, [&] { return stop.load(); })) return;
       }
+      const std::optional<Odometry> latest = odom_in.take();
       next += period;
       const double now = clock->now_s();
       if (next < now) next = now + period;  // fell behind (e.g. a slow machine): do not burst
       if (!latest) continue;
-      {
-        std::lock_guard<std::mutex> lock(pose_mutex);
-        pose = latest;
-      }
+      pose.put(*latest);
       TrajectorySample s;
       s.t_s = latest->stamp_s;
       s.position = latest->pose.position;
@@ -339,14 +274,9 @@ struct Executive::Impl {
   // ---------------------------------------------------------------- planner thread
   void plannerLoop() {
     while (true) {
-      Job job;
-      {
-        std::unique_lock<std::mutex> lock(plan_mutex);
-        plan_cv.wait(lock, [&] { return stop.load() || plan_request.has_value(); });
-        if (stop) return;
-        job = std::move(*plan_request);
-        plan_request.reset();
-      }
+      std::optional<Job> taken = plan_request.waitTake();
+      if (!taken || stop) return;
+      Job& job = *taken;
       ReplanOutcome outcome;
       const WallClock::time_point call_start = WallClock::now();
       try {
@@ -356,10 +286,7 @@ struct Executive::Impl {
         outcome.message = e.what();
       }
       outcome.call_time_s = wallSeconds(call_start, WallClock::now());  // planning + smoothing + checks
-      {
-        std::lock_guard<std::mutex> lock(plan_mutex);
-        plan_result = std::make_pair(job.request.id, std::move(outcome));
-      }
+      plan_result.put(std::make_pair(job.request.id, std::move(outcome)));
       std::lock_guard<std::mutex> lock(est_mutex);
       result_posted = true;
       est_cv.notify_all();
@@ -374,17 +301,13 @@ struct Executive::Impl {
     double last = next;
     while (true) {
       {
-        std::unique_lock<std::mutex> lock(cmd_mutex);
-        if (clock->waitUntil(cmd_cv, lock, next, [&] { return stop.load(); })) return;
+        std::unique_lock<std::mutex> lock(timer_mutex);
+        if (clock->waitUntil(timer_cv, lock, next, [&] { return stop.load(); })) return;
       }
       const double now = clock->now_s();
       next += period;
       if (next < now) next = now + period;
-      CommandTarget t;
-      {
-        std::lock_guard<std::mutex> lock(target_mutex);
-        t = target;
-      }
+      const CommandTarget t = target.latest().value_or(CommandTarget{});
       const std::optional<Odometry> p = currentPose();
       CommandInput in;
       in.stamp_s = now;
@@ -416,8 +339,7 @@ struct Executive::Impl {
                                                config.fail_safe_distance_m, config.clearance_brake_mps2));
     t.final_target = estimator->nextIsFinal();
     t.hold = hold || !t.next;
-    std::lock_guard<std::mutex> lock(target_mutex);
-    target = t;
+    target.put(t);
   }
 
   // Back away from the nearest obstacle at escape speed (safety.hpp: escapeTarget).
@@ -428,8 +350,7 @@ struct Executive::Impl {
       t.hold = false;
       t.speed_limit_mps = config.escape_speed_mps;
     }
-    std::lock_guard<std::mutex> lock(target_mutex);
-    target = t;
+    target.put(t);
   }
 
   // What blocks the conflicting stretch: the map itself, or only a mover's prediction.
@@ -453,42 +374,76 @@ struct Executive::Impl {
       t.hold = false;
       t.speed_limit_mps = config.motion.evade_speed_mps;
     }
-    std::lock_guard<std::mutex> lock(target_mutex);
-    target = t;
+    target.put(t);
   }
 
+  // The machine's decision, carried out: its events logged in order, its state published, the
+  // end of the mission signalled.
+  void apply(Decision& d, FsmMemory& memory) {
+    for (const FsmEvent& e : d.events) event(e.type, e.detail);
+    planner_failures += d.failures;
+    memory = d.next;
+    state = memory.state;
+    if (d.finished) {
+      std::lock_guard<std::mutex> lock(end_mutex);
+      if (end_reason.empty()) end_reason = *d.finished;
+      end_cv.notify_all();
+    }
+  }
+
+  // The planner's answer to the request in flight, if it came: applied to the estimator (or
+  // not), recorded, logged.
+  std::optional<ReplanAnswer> takeAnswer(double now, const std::optional<Odometry>& odom) {
+    const std::optional<std::pair<std::uint64_t, ReplanOutcome>> result = plan_result.take();
+    if (!result || !replans.isAnswer(result->first)) return std::nullopt;  // none, or a stale one
+    TrajectoryEstimator& est = *estimator;
+    const ReplanOutcome& outcome = result->second;
+    const Vec3 here = odom ? odom->pose.position : replans.inFlight()->start;
+    ReplanAnswer answer;
+    answer.applied = outcome.solved && est.applyReplan(result->first, outcome.path, here);
+    if (!answer.applied) est.replanFailed(result->first);
+    const ReplanRecord& record = replans.answered(outcome, answer.applied, now, WallClock::now());
+    if (answer.applied)
+      event("replan",
+            "id " + std::to_string(record.id) + ", " + std::to_string(outcome.path.size()) + " points" +
+                (outcome.solved_by.empty() ? "" : ", by " + outcome.solved_by) + ", margin " +
+                std::to_string(outcome.margin_m) + " m" + ", call " +
+                std::to_string(1e3 * outcome.call_time_s) + " ms",
+            record.latency_ms, record.planner_time_ms);
+    else
+      answer.failure = outcome.message;
+    return answer;
+  }
+
+  // A new conflict: the request goes to the planner with the map it was found in.
+  void postRequest(const EstimatorUpdate& update, const ObstacleQueryPtr& mapped,
+                   const ObstacleQueryPtr& checked, std::vector<MovingObstacle> tracked, const Vec3& p,
+                   double now) {
+    replans.posted(*update.request, WallClock::now());
+    event("conflict", "obstacle " + std::to_string(update.conflict_distance_m) + " m ahead on T_online (" +
+                          conflictCause(update, *mapped) + "); request " +
+                          std::to_string(update.request->id));
+    // The planner keeps plan_margin_m more from each mover than the check asks for: a path
+    // grazing a prediction is in conflict again as soon as the mover moves on.
+    ObstacleQueryPtr plan_snapshot = checked;
+    if (config.motion.enabled && mapped && !tracked.empty())
+      plan_snapshot =
+          predictMovers(mapped, std::move(tracked), p, now, config.motion, config.motion.plan_margin_m);
+    plan_request.put(Job{*update.request, plan_snapshot});
+  }
+
+  // One cycle: gather what is known, let the state machine decide (state_machine.hpp), carry
+  // out its command.
   void estimatorLoop() {
     TrajectoryEstimator& est = *estimator;
     const double period = 1.0 / config.estimator_rate_hz;
     const double start_s = clock->now_s();
     double next = start_s;
     double next_progress = start_s;
-    double retry_at = -1e300;
-    bool emergency_until_clear = false;
-    int consecutive_failures = 0;
+    FsmMemory memory;
+    memory.state = state.load();
     std::deque<Vec3> flown;  // recent positions, 0.25 m apart, for the escape direction
     double last_clearance = std::numeric_limits<double>::infinity(), last_clearance_s = 0.0;
-
-    double backoff_until = -1e300;
-    auto failure = [&](const std::string& why, double now) {
-      ++planner_failures;
-      ++consecutive_failures;
-      retry_at = now + config.retry_delay_s;
-      // Retrying from the same spot on the same map tends to fail the same way (a start boxed
-      // in by the margin, a goal in a pocket): every few failures, back off along the flown path
-      // first so the next request starts elsewhere.
-      if (config.backoff_after_failures > 0 && consecutive_failures % config.backoff_after_failures == 0) {
-        backoff_until = now + config.backoff_s;
-        retry_at = std::max(retry_at, backoff_until);
-      }
-      event("replan_failed", why);
-      if (consecutive_failures >= config.max_consecutive_failures) {
-        finish(ExecState::Failed,
-               std::to_string(consecutive_failures) + " consecutive replan failures: " + why);
-        return;
-      }
-      setState(ExecState::Hovering, why);
-    };
 
     while (true) {
       {
@@ -500,181 +455,97 @@ struct Executive::Impl {
       const double now = clock->now_s();
       if (now >= next) next += period;
       if (next < now) next = now + period;
-      const ExecState current = state.load();
-      if (current == ExecState::Done || current == ExecState::Failed) continue;
-      if (now - start_s > config.mission_timeout_s) {
-        finish(ExecState::Failed, "mission timeout");
-        continue;
-      }
 
-      // 1. The planner's answer, if any.
-      std::optional<std::pair<std::uint64_t, ReplanOutcome>> result;
-      {
-        std::lock_guard<std::mutex> lock(plan_mutex);
-        result.swap(plan_result);
-      }
+      CycleInputs in;
+      in.now_s = now;
+      in.mission_timed_out = now - start_s > config.mission_timeout_s;
       const std::optional<Odometry> odom = currentPose();
-      if (result && replans.isAnswer(result->first)) {
-        const ReplanOutcome& outcome = result->second;
-        const Vec3 here = odom ? odom->pose.position : replans.inFlight()->start;
-        const bool applied = outcome.solved && est.applyReplan(result->first, outcome.path, here);
-        if (!applied) est.replanFailed(result->first);
-        const ReplanRecord& record = replans.answered(outcome, applied, now, WallClock::now());
-        if (applied) {
-          consecutive_failures = 0;
-          event("replan",
-                "id " + std::to_string(record.id) + ", " + std::to_string(outcome.path.size()) + " points" +
-                    (outcome.solved_by.empty() ? "" : ", by " + outcome.solved_by) + ", margin " +
-                    std::to_string(outcome.margin_m) + " m" + ", call " +
-                    std::to_string(1e3 * outcome.call_time_s) + " ms",
-                record.latency_ms, record.planner_time_ms);
-          if (state.load() == ExecState::Replanning) setState(ExecState::Following, "new T_online in use");
-        } else {
-          failure("planner: " + (outcome.message.empty() ? std::string("no solution") : outcome.message),
-                  now);
-        }
-      }
-      if (state.load() == ExecState::Failed) continue;
+      if (memory.state != ExecState::Done && memory.state != ExecState::Failed && !in.mission_timed_out)
+        in.answer = takeAnswer(now, odom);
+      in.request_in_flight = replans.inFlight().has_value();
+      in.has_odometry = odom.has_value();
 
-      // 2. The watchdog.
+      // The watchdog, and an obstacle closing in faster than the vehicle moves (a mover the
+      // tracker missed): the fail-safe before contact.
       ObstacleQueryPtr snapshot = map_ready ? map->snapshot() : nullptr;
       WatchdogInput w;
       w.now_s = now;
       w.last_odometry_s = odom ? odom->stamp_s : -1e300;
       w.last_cloud_s = last_cloud_s;
-      w.replan_pending = replans.inFlight().has_value();
+      w.replan_pending = in.request_in_flight;
       w.replan_wall_age_s = replans.inFlightAgeS(WallClock::now());
       if (odom && snapshot) w.clearance_m = snapshot->clearance(odom->pose.position, config.estimator.body);
-      WatchdogVerdict verdict = checkWatchdog(w, config);
-      // An obstacle closing in faster than the vehicle moves (a mover): evade before contact.
-      if (verdict == WatchdogVerdict::Ok && odom &&
+      in.verdict = checkWatchdog(w, config);
+      if (in.verdict == WatchdogVerdict::Ok && odom &&
           closingIn(last_clearance, w.clearance_m, now - last_clearance_s, odom->velocity_mps.norm(),
                     config.evade_time_to_contact_s)) {
-        verdict = WatchdogVerdict::FailSafe;
+        in.verdict = WatchdogVerdict::FailSafe;
         w.clearance_m = std::min(w.clearance_m, config.fail_safe_distance_m);  // also gates the exit
       }
+      in.clearance_m = w.clearance_m;
       last_clearance = odom && snapshot ? snapshot->clearance(odom->pose.position, config.estimator.body)
                                         : std::numeric_limits<double>::infinity();
       last_clearance_s = now;
-      // 2b. A mover closing in: evade. This comes before the fail-safe, which would otherwise
-      // stop the vehicle (or back it away along its flown path) in front of the very mover
-      // whose points are in the map next to the body.
+
+      // Movers: tracked by the cloud thread; the evasion check when it can judge.
       std::vector<MovingObstacle> tracked;
-      if (config.motion.enabled && snapshot && odom && verdict != WatchdogVerdict::StaleOdometry) {
-        {
-          std::lock_guard<std::mutex> lock(movers_mutex);
-          tracked = movers;
-        }
+      if (config.motion.enabled && snapshot && odom && in.verdict != WatchdogVerdict::StaleOdometry) {
+        tracked = movers.latest().value_or(std::vector<MovingObstacle>{});
         // Escape directions keep the safety margin from mapped obstacles, like planned paths.
-        const EvasionDecision evasion =
+        in.evasion =
             chooseEvasion(odom->pose.position, odom->velocity_mps, tracked, now, config.estimator.body,
                           snapshot.get(), config.motion, config.estimator.safety_margin_m);
-        if (evasion.evade) {
-          if (state.load() != ExecState::Evading)
-            setState(ExecState::Evading, "mover " + std::to_string(evasion.mover_id) + " due within " +
-                                             std::to_string(evasion.predicted_gap_m) + " m in " +
-                                             std::to_string(evasion.time_to_closest_s) + " s");
-          emergency_until_clear = false;
-          publishEvasion(odom->pose.position, evasion.direction);
+      }
+
+      Decision d = step(memory, in, config);
+      if (d.abandon_request) est.replanFailed(replans.abandon());  // its late answer will be ignored
+      apply(d, memory);
+      switch (d.command) {
+        case Command::None:
           continue;
-        }
-        if (state.load() == ExecState::Evading)
-          setState(replans.inFlight() ? ExecState::Replanning : ExecState::Following, "mover passed");
-      }
-      if (verdict == WatchdogVerdict::FailSafe) {
-        if (state.load() != ExecState::EmergencyStop)
-          setState(ExecState::EmergencyStop,
-                   "obstacle " + std::to_string(w.clearance_m) + " m from the body");
-        emergency_until_clear = true;
-      }
-      if (emergency_until_clear) {
-        // Stop, then back away from the nearest obstacle (hovering next to a trunk would never
-        // clear, and a moving obstacle would hit a vehicle that only hovers). Resume only with
-        // some room (hysteresis), through a replan from where it stopped.
-        if (!odom || w.clearance_m < 1.5 * config.fail_safe_distance_m + 0.1) {
-          if (odom && verdict != WatchdogVerdict::StaleOdometry)
-            publishEscape(odom->pose.position, snapshot, flown);
-          else
-            publishTarget(true);
+        case Command::Hold:
+          publishTarget(true);
           continue;
-        }
-        emergency_until_clear = false;
-        setState(ExecState::Hovering, "clear again");
-      }
-      if (verdict == WatchdogVerdict::StaleOdometry || verdict == WatchdogVerdict::StaleClouds) {
-        setState(ExecState::Hovering, toString(verdict));
-        publishTarget(true);
-        continue;
-      }
-      if (verdict == WatchdogVerdict::PlannerTimeout && replans.inFlight()) {
-        est.replanFailed(replans.abandon());  // its late answer will be ignored as stale
-        failure("planner timeout", now);
-        if (state.load() == ExecState::Failed) continue;
+        case Command::Evade:
+          publishEvasion(odom->pose.position, in.evasion->direction);
+          continue;
+        case Command::Escape:
+          publishEscape(odom->pose.position, snapshot, flown);
+          continue;
+        default:
+          break;
       }
       const Vec3 p = odom->pose.position;
       if (flown.empty() || (flown.back() - p).norm() > 0.25) {
         flown.push_back(p);
         if (flown.size() > 40) flown.pop_front();
       }
-
-      if (now < backoff_until) {
+      if (d.command == Command::Backoff) {
         publishEscape(p, snapshot, flown);
         continue;
       }
 
-      // 2c. The rest sees the movers predicted along their velocity.
+      // The estimator sees the movers predicted along their velocity (the same snapshot the
+      // planner gets, each mover plan_margin_m wider); no check while a retry waits.
       const ObstacleQueryPtr mapped = snapshot;
       if (config.motion.enabled && snapshot)
         snapshot = predictMovers(snapshot, tracked, p, now, config.motion);
-
-      // 3. The estimator: window, pops, conflict check (no new request while retry waits).
-      const bool may_request = now >= retry_at;
-      const ObstacleQuery* checked = may_request || est.replanPending() ? snapshot.get() : nullptr;
+      const ObstacleQuery* checked = d.may_request || est.replanPending() ? snapshot.get() : nullptr;
       const EstimatorUpdate update = est.update(p, checked);
       if (checked && !update.conflict) replans.conflictGone();
-      if (update.done) {
-        publishTarget(true);
-        finish(ExecState::Done, "goal reached");
-        continue;
-      }
-      if (!update.error.empty()) {
-        failure(update.error, now);
+      if (update.request && !update.done && update.error.empty())
+        postRequest(update, mapped, snapshot, std::move(tracked), p, now);
+      Decision after = afterEstimator(memory, update, now, config);
+      apply(after, memory);
+      if (after.command == Command::Hold) {
         publishTarget(true);
         continue;
       }
-      if (update.request) {
-        replans.posted(*update.request, WallClock::now());
-        event("conflict", "obstacle " + std::to_string(update.conflict_distance_m) +
-                              " m ahead on T_online (" + conflictCause(update, *mapped) + "); request " +
-                              std::to_string(update.request->id));
-        // The planner keeps plan_margin_m more from each mover than the check asks for: a
-        // path grazing a prediction is in conflict again as soon as the mover moves on.
-        ObstacleQueryPtr plan_snapshot = snapshot;
-        if (config.motion.enabled && mapped && !tracked.empty())
-          plan_snapshot =
-              predictMovers(mapped, std::move(tracked), p, now, config.motion, config.motion.plan_margin_m);
-        {
-          std::lock_guard<std::mutex> lock(plan_mutex);
-          plan_request = Job{*update.request, plan_snapshot};
-        }
-        plan_cv.notify_all();
-        setState(ExecState::Replanning, "conflict on T_online");
-      }
-      ExecState s = state.load();
-      if (s == ExecState::Hovering && now >= retry_at && !update.conflict) {
-        setState(ExecState::Following, "resume");
-        s = ExecState::Following;
-      }
-      bool hold = s == ExecState::Hovering || s == ExecState::EmergencyStop;
-      if (update.conflict)
-        hold = hold || !(config.keep_flying_while_replanning &&
-                         update.conflict_distance_m > config.keep_flying_min_distance_m);
-      if (s == ExecState::Replanning && !config.keep_flying_while_replanning) hold = true;
-      publishTarget(hold, &p, mapped.get());
+      publishTarget(after.hold, &p, mapped.get());
 
       if (progress && now >= next_progress) {
         next_progress = now + 1.0;
-        progress(Progress{now, est.distanceToGo(p), replans.applied(), s});
+        progress(Progress{now, est.distanceToGo(p), replans.applied(), memory.state});
       }
     }
   }
@@ -682,17 +553,9 @@ struct Executive::Impl {
   ExecutiveResult run() {
     ExecutiveResult result;
     result.target = estimator->target();
-    drone->setOdometryCallback([this](const Odometry& o) {
-      std::lock_guard<std::mutex> lock(odom_in_mutex);
-      odom_in = o;
-      odom_seen = true;
-      odom_in_cv.notify_all();  // wakes only a run() waiting for the first odometry
-    });
-    drone->setCloudCallback([this](const PointCloud& c, const Pose& p) {
-      std::lock_guard<std::mutex> lock(cloud_mutex);
-      cloud_in = std::make_pair(c, p);
-      cloud_cv.notify_all();
-    });
+    drone->setOdometryCallback([this](const Odometry& o) { odom_in.put(o); });
+    drone->setCloudCallback(
+        [this](const PointCloud& c, const Pose& p) { cloud_in.put(std::make_pair(c, p)); });
     drone->start();
     std::thread cloud_thread([this] { cloudLoop(); });
     std::thread odometry_thread;
@@ -701,13 +564,8 @@ struct Executive::Impl {
       if (state.load() != ExecState::Done && state.load() != ExecState::Failed) finish(s, why);
     };
     try {
-      bool have_odometry = false;
-      {
-        std::unique_lock<std::mutex> lock(odom_in_mutex);
-        const double deadline = clock->now_s() + config.first_odometry_timeout_s;
-        clock->waitUntil(odom_in_cv, lock, deadline, [&] { return stop.load() || odom_seen; });
-        have_odometry = odom_seen;
-      }
+      const bool have_odometry =
+          odom_in.waitFilled(clock->wallTimeAt(clock->now_s() + config.first_odometry_timeout_s));
       if (!have_odometry) {
         end(ExecState::Failed, stop ? "stopped" : "no odometry from the drone");
       } else {

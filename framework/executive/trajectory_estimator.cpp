@@ -20,25 +20,6 @@ void requirePositive(double value, const char* name) {
 
 }  // namespace
 
-void EstimatorConfig::validate() const {
-  requirePositive(split_distance_m, "split_distance_m");
-  requirePositive(replanning_distance_m, "replanning_distance_m");
-  requirePositive(delta_m, "delta_m");
-  requirePositive(obs_avoid_distance_m, "obs_avoid_distance_m");
-  requirePositive(spline_step_m, "spline_step_m");
-  if (spline_degree < 1 || spline_degree > 5)
-    throw std::invalid_argument("estimator: spline_degree must be in [1, 5], got " +
-                                std::to_string(spline_degree));
-  if (!(std::isfinite(safety_margin_m) && safety_margin_m >= 0.0))
-    throw std::invalid_argument("estimator: safety_margin_m must be >= 0");
-  if (!(std::isfinite(margin_exit_m) && margin_exit_m >= 0.0))
-    throw std::invalid_argument("estimator: margin_exit_m must be >= 0");
-  if (obs_avoid_distance_m > replanning_distance_m)
-    throw std::invalid_argument("estimator: obs_avoid_distance_m (" + std::to_string(obs_avoid_distance_m) +
-                                ") must not exceed replanning_distance_m (" +
-                                std::to_string(replanning_distance_m) + ")");
-}
-
 Path3 splitWaypoints(const Path3& waypoints, double split_distance_m) {
   requirePositive(split_distance_m, "split_distance_m");
   if (waypoints.empty()) return {};

@@ -197,6 +197,18 @@ Vec3 ConfigNode::asVec3() const {
   return Vec3(v[0], v[1], v[2]);
 }
 
+double ConfigNode::asPositive() const {
+  const double v = asDouble();
+  if (!(v > 0.0)) fail("must be > 0, got " + scalarText());
+  return v;
+}
+
+Vec3 ConfigNode::asPositiveVec3() const {
+  asVec3();  // shape and number checks, with the list's own message
+  const auto parts = elements();
+  return Vec3(parts[0].asPositive(), parts[1].asPositive(), parts[2].asPositive());
+}
+
 std::vector<Vec3> ConfigNode::asVec3List() const {
   std::vector<Vec3> out;
   for (const auto& e : elements()) out.push_back(e.asVec3());

@@ -29,6 +29,7 @@
 // still reach the backend while onLand() / onEmergencyStop() runs; backends must ignore
 // velocity commands once landing or stopping has started.
 #include <mavplan/drone.hpp>
+#include <mavplan/simulation_truth.hpp>
 
 namespace mavplan {
 
@@ -129,5 +130,9 @@ void DroneInterface::publishCloud(const PointCloud& sensor_frame, const Pose& se
 void DroneInterface::publishOdometry(const Odometry& odometry) const {
   if (odometry_callback_) odometry_callback_(odometry);
 }
+
+// Out of line: the vtable and type_info live in the framework, so a plugin's SimDrone and the
+// mission runner's dynamic_cast agree on one type.
+SimulationTruth::~SimulationTruth() = default;
 
 }  // namespace mavplan

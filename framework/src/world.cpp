@@ -304,6 +304,17 @@ void FclWorld::addSphere(const Vec3& center, double radius_m, const std::string&
                                                            translation(center)));
 }
 
+void FclWorld::addShape(const Shape& shape, const std::string& name) {
+  switch (shape.type) {
+    case Shape::Type::Box:
+      return addBox(shape.center, shape.size_m, name);
+    case Shape::Type::Sphere:
+      return addSphere(shape.center, shape.radius_m, name);
+    case Shape::Type::Cylinder:
+      return addCylinder(shape.center, shape.radius_m, shape.height_m, name);
+  }
+}
+
 void FclWorld::addCylinder(const Vec3& center, double radius_m, double height_m, const std::string& name) {
   if (!center.allFinite() || !(radius_m > 0.0) || !(height_m > 0.0) || !std::isfinite(radius_m + height_m))
     throw std::invalid_argument("FclWorld::addCylinder: needs a finite centre, radius and height > 0");

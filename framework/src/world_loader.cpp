@@ -1,5 +1,7 @@
 #include <mavplan/world_loader.hpp>
 
+#include <mavplan/shapes.hpp>
+
 #include "pcd_loader.hpp"
 
 #include <octomap/AbstractOcTree.h>
@@ -23,18 +25,6 @@ std::string number(double v) {
   std::ostringstream out;
   out << v;
   return out.str();
-}
-
-double positive(const ConfigNode& node) {
-  const double v = node.asDouble();
-  if (!(v > 0.0)) node.fail("must be > 0, got " + node.scalarText());
-  return v;
-}
-
-Vec3 positiveVec3(const ConfigNode& node) {
-  node.asVec3();  // shape and number checks, with the list's own message
-  const auto parts = node.elements();
-  return Vec3(positive(parts[0]), positive(parts[1]), positive(parts[2]));
 }
 
 // A file named by `node`, resolved against the YAML file it is written in.
@@ -68,23 +58,8 @@ Aabb loadBounds(const ConfigNode& node) {
 }
 
 void addObstacle(FclWorld& world, const ConfigNode& node) {
-  if (!node.isMap()) node.fail("expected a map such as {type: box, center: [x, y, z], size: [sx, sy, sz]}");
-  // Without `type`, check keys against every type's first, so a misspelt `type` reads as the
-  // typo it is rather than as a missing key.
-  if (!node.has("type")) node.allowOnly({"type", "center", "size", "radius", "height"});
-  const std::string type = node.required("type").asChoice({"box", "sphere", "cylinder"});
-  const std::string name = obstacleName(node, type);
-  if (type == "box") {
-    node.allowOnly({"type", "center", "size"});
-    world.addBox(node.required("center").asVec3(), positiveVec3(node.required("size")), name);
-  } else if (type == "sphere") {
-    node.allowOnly({"type", "center", "radius"});
-    world.addSphere(node.required("center").asVec3(), positive(node.required("radius")), name);
-  } else {
-    node.allowOnly({"type", "center", "radius", "height"});
-    world.addCylinder(node.required("center").asVec3(), positive(node.required("radius")),
-                      positive(node.required("height")), name);
-  }
+  const Shape shape = readShape(node);
+  world.addShape(shape, obstacleName(node, toString(shape.type)));
 }
 
 std::shared_ptr<const octomap::OcTree> readOctree(const ConfigNode& node) {
@@ -117,7 +92,7 @@ void addPointCloud(FclWorld& world, const ConfigNode& node, double default_resol
   const ConfigNode file = node.required("file");
   const std::string path = existingFile(file);
   const auto resolution = node.optional("resolution_m");
-  const double voxel = resolution ? positive(*resolution) : default_resolution;
+  const double voxel = resolution ? resolution->asPositive() : default_resolution;
   std::vector<Vec3> points;
   try {
     points = detail::loadPcdPoints(path);
@@ -140,7 +115,7 @@ LoadedWorld loadWorldMap(const ConfigNode& node) {
   out.source = node.file();
   out.bounds = loadBounds(node.required("bounds"));
   const auto resolution_node = node.optional("resolution_m");
-  const double resolution = resolution_node ? positive(*resolution_node) : kDefaultResolution;
+  const double resolution = resolution_node ? resolution_node->asPositive() : kDefaultResolution;
   out.obstacles = std::make_shared<FclWorld>(resolution);
   if (auto obstacles = node.optional("obstacles"))
     for (const auto& o : obstacles->elements()) addObstacle(*out.obstacles, o);
@@ -167,10 +142,10 @@ RobotBody loadRobotBody(const ConfigNode& node) {
   const std::string kind = shape ? shape->asChoice({"sphere", "box"}) : "sphere";
   if (kind == "sphere") {
     node.allowOnly({"shape", "radius_m"});
-    return RobotBody::sphere(positive(node.required("radius_m")));
+    return RobotBody::sphere(node.required("radius_m").asPositive());
   }
   node.allowOnly({"shape", "size_m"});
-  return RobotBody::box(positiveVec3(node.required("size_m")));
+  return RobotBody::box(node.required("size_m").asPositiveVec3());
 }
 
 PlanningProblem loadProblem(const std::string& path) { return loadProblem(ConfigNode::loadFile(path)); }

@@ -12,7 +12,6 @@
 // Collision semantics are those of FclWorld (docs/collision.md): a sphere body is exact, its
 // sweep (a capsule) is exact, an axis-aligned box body is exact, and the box sweep is the same
 // conservative cover-and-halve scheme with the same spacing bound.
-#include "map_snapshot.hpp"
 #include "voxel_geometry.hpp"
 
 #include <mavplan/obstacle_query.hpp>

@@ -1,11 +1,12 @@
 // mavplan::OctoMapMap: liboctomap's OcTree with its probabilistic ray insertion. After each
 // insert the writer copies its tree; the copy, never modified again, is checked through
 // FclWorld (FCL's fcl::OcTree), so it shares every collision rule of a static OctoMap world.
+#include <mavplan/latest_slot.hpp>
 #include <mavplan/map.hpp>
 #include <mavplan/plugin.hpp>
 #include <mavplan/world.hpp>
 
-#include "../map_common/map_snapshot.hpp"
+#include "../map_common/occupancy_params.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -18,7 +19,7 @@ namespace {
 struct OctoParams {
   double resolution_m = 0.2;
   double max_range_m = 0.0;
-  double prob_hit = 0.7, prob_miss = 0.4, clamp_min = 0.12, clamp_max = 0.97;
+  maps::OccupancyParams occupancy;
 };
 
 class OctoMapMap final : public ObstacleMap {
@@ -28,13 +29,10 @@ class OctoMapMap final : public ObstacleMap {
         max_range_(p.max_range_m > 0.0 ? p.max_range_m : -1.0),
         tree_(p.resolution_m),
         slot_(makeSnapshot()) {
-    if (p.prob_hit <= 0.5 || p.prob_miss >= 0.5 || p.clamp_min >= 0.5 || p.clamp_max <= 0.5)
-      throw std::invalid_argument(
-          "mavplan::OctoMapMap: need prob_hit > 0.5, prob_miss < 0.5, clamp_min < 0.5 < clamp_max");
-    tree_.setProbHit(p.prob_hit);
-    tree_.setProbMiss(p.prob_miss);
-    tree_.setClampingThresMin(p.clamp_min);
-    tree_.setClampingThresMax(p.clamp_max);
+    tree_.setProbHit(p.occupancy.prob_hit);
+    tree_.setProbMiss(p.occupancy.prob_miss);
+    tree_.setClampingThresMin(p.occupancy.clamp_min);
+    tree_.setClampingThresMax(p.occupancy.clamp_max);
   }
 
   void insert(const PointCloud& cloud, const Pose& sensor_pose) override {
@@ -50,10 +48,10 @@ class OctoMapMap final : public ObstacleMap {
       points.push_back(q.x(), q.y(), q.z());
     }
     tree_.insertPointCloud(points, octomap::point3d(s.x(), s.y(), s.z()), max_range_);
-    slot_.publish(makeSnapshot());
+    slot_.put(makeSnapshot());
   }
 
-  ObstacleQueryPtr snapshot() const override { return slot_.get(); }
+  ObstacleQueryPtr snapshot() const override { return slot_.latest().value_or(nullptr); }
 
  private:
   std::shared_ptr<const ObstacleQuery> makeSnapshot() const {
@@ -64,12 +62,12 @@ class OctoMapMap final : public ObstacleMap {
 
   double resolution_;
   double max_range_;
-  octomap::OcTree tree_;  // writer-only
-  maps::SnapshotSlot<ObstacleQuery> slot_;
+  octomap::OcTree tree_;                                   // writer-only
+  LatestSlot<std::shared_ptr<const ObstacleQuery>> slot_;  // the published snapshot (latest_slot.hpp)
 };
 
 std::vector<ParamSpec> params() {
-  return {
+  std::vector<ParamSpec> specs{
       {"resolution_m", ParamType::Double, "0.2", "m", "leaf voxel edge length", 0.001, 100.0, {}},
       {"max_range_m",
        ParamType::Double,
@@ -79,18 +77,9 @@ std::vector<ParamSpec> params() {
        0.0,
        std::nullopt,
        {}},
-      {"prob_hit", ParamType::Double, "0.7", "", "occupancy probability of a hit", 0.5, 1.0, {}},
-      {"prob_miss",
-       ParamType::Double,
-       "0.4",
-       "",
-       "occupancy probability of a ray passing through",
-       0.0,
-       0.5,
-       {}},
-      {"clamp_min", ParamType::Double, "0.12", "", "lower occupancy clamp", 0.0, 0.5, {}},
-      {"clamp_max", ParamType::Double, "0.97", "", "upper occupancy clamp", 0.5, 1.0, {}},
   };
+  for (ParamSpec& spec : maps::occupancyParamSpecs()) specs.push_back(std::move(spec));
+  return specs;
 }
 
 }  // namespace
@@ -102,10 +91,7 @@ MAVPLAN_PLUGIN("OctoMap map", mapClass("mavplan::OctoMapMap",
                                          OctoParams p;
                                          p.resolution_m = v.getDouble("resolution_m");
                                          p.max_range_m = v.getDouble("max_range_m");
-                                         p.prob_hit = v.getDouble("prob_hit");
-                                         p.prob_miss = v.getDouble("prob_miss");
-                                         p.clamp_min = v.getDouble("clamp_min");
-                                         p.clamp_max = v.getDouble("clamp_max");
+                                         p.occupancy = maps::readOccupancyParams(v, "mavplan::OctoMapMap");
                                          return std::make_unique<OctoMapMap>(p);
                                        }))
 

@@ -6,8 +6,10 @@
 //
 // Snapshot: the writer keeps the occupancy as a bitset (N^3 / 8 bytes: 32 KiB at 64^3) next to
 // the log-odds, and copies that bitset into a new immutable snapshot after each insert.
+#include "../map_common/occupancy_params.hpp"
 #include "../map_common/voxel_query_base.hpp"
 
+#include <mavplan/latest_slot.hpp>
 #include <mavplan/map.hpp>
 #include <mavplan/plugin.hpp>
 
@@ -193,7 +195,7 @@ class RingSnapshot final : public maps::VoxelQueryBase<RingSnapshot> {
 struct RingParams {
   double resolution_m = 0.2;
   int size_voxels = 64;
-  double prob_hit = 0.7, prob_miss = 0.4, clamp_min = 0.12, clamp_max = 0.97;
+  maps::OccupancyParams occupancy;
   bool clear_free_space = true;
 };
 
@@ -204,14 +206,10 @@ class RingBufferMap final : public ObstacleMap {
   explicit RingBufferMap(const RingParams& p)
       : grid_(p.resolution_m),
         clear_(p.clear_free_space),
-        hit_(logOdds(p.prob_hit)),
-        miss_(logOdds(p.prob_miss)),
-        min_(logOdds(p.clamp_min)),
-        max_(logOdds(p.clamp_max)),
-        slot_(nullptr) {
-    if (p.prob_hit <= 0.5 || p.prob_miss >= 0.5 || p.clamp_min >= 0.5 || p.clamp_max <= 0.5)
-      throw std::invalid_argument(
-          "mavplan::RingBufferMap: need prob_hit > 0.5, prob_miss < 0.5, clamp_min < 0.5 < clamp_max");
+        hit_(logOdds(p.occupancy.prob_hit)),
+        miss_(logOdds(p.occupancy.prob_miss)),
+        min_(logOdds(p.occupancy.clamp_min)),
+        max_(logOdds(p.occupancy.clamp_max)) {
     if (p.size_voxels % 4 != 0)
       throw std::invalid_argument("mavplan::RingBufferMap: size_voxels must be a multiple of 4, got " +
                                   std::to_string(p.size_voxels));
@@ -249,7 +247,7 @@ class RingBufferMap final : public ObstacleMap {
     publish();
   }
 
-  ObstacleQueryPtr snapshot() const override { return slot_.get(); }
+  ObstacleQueryPtr snapshot() const override { return slot_.latest().value_or(nullptr); }
 
  private:
   Key keyOf(const Vec3& p) const { return {grid_.key(p.x()), grid_.key(p.y()), grid_.key(p.z())}; }
@@ -340,9 +338,7 @@ class RingBufferMap final : public ObstacleMap {
     }
   }
 
-  void publish() {
-    slot_.publish(std::make_shared<RingSnapshot>(grid_.res, layout_, origin_, bits_, occupied_));
-  }
+  void publish() { slot_.put(std::make_shared<RingSnapshot>(grid_.res, layout_, origin_, bits_, occupied_)); }
 
   maps::VoxelGrid grid_;
   RingLayout layout_;
@@ -354,11 +350,11 @@ class RingBufferMap final : public ObstacleMap {
   std::vector<std::uint64_t> bits_;   // occupancy: log-odds > 0
   std::size_t occupied_ = 0;
   std::uint32_t next_stamp_ = 0;
-  maps::SnapshotSlot<RingSnapshot> slot_;
+  LatestSlot<std::shared_ptr<const RingSnapshot>> slot_;  // the published snapshot (latest_slot.hpp)
 };
 
 std::vector<ParamSpec> params() {
-  return {
+  std::vector<ParamSpec> specs{
       {"resolution_m", ParamType::Double, "0.2", "m", "voxel edge length", 0.001, 100.0, {}},
       {"size_voxels",
        ParamType::Int,
@@ -368,24 +364,6 @@ std::vector<ParamSpec> params() {
        4.0,
        512.0,
        {}},
-      {"prob_hit",
-       ParamType::Double,
-       "0.7",
-       "",
-       "occupancy probability of a hit (log-odds update)",
-       0.5,
-       1.0,
-       {}},
-      {"prob_miss",
-       ParamType::Double,
-       "0.4",
-       "",
-       "occupancy probability of a ray passing through",
-       0.0,
-       0.5,
-       {}},
-      {"clamp_min", ParamType::Double, "0.12", "", "lower occupancy clamp", 0.0, 0.5, {}},
-      {"clamp_max", ParamType::Double, "0.97", "", "upper occupancy clamp", 0.5, 1.0, {}},
       {"clear_free_space",
        ParamType::Bool,
        "true",
@@ -395,6 +373,8 @@ std::vector<ParamSpec> params() {
        std::nullopt,
        {}},
   };
+  for (ParamSpec& spec : maps::occupancyParamSpecs()) specs.push_back(std::move(spec));
+  return specs;
 }
 
 }  // namespace
@@ -407,10 +387,7 @@ MAVPLAN_PLUGIN("Ring-buffer voxel map",
                           RingParams p;
                           p.resolution_m = v.getDouble("resolution_m");
                           p.size_voxels = static_cast<int>(v.getInt("size_voxels"));
-                          p.prob_hit = v.getDouble("prob_hit");
-                          p.prob_miss = v.getDouble("prob_miss");
-                          p.clamp_min = v.getDouble("clamp_min");
-                          p.clamp_max = v.getDouble("clamp_max");
+                          p.occupancy = maps::readOccupancyParams(v, "mavplan::RingBufferMap");
                           p.clear_free_space = v.getBool("clear_free_space");
                           return std::make_unique<RingBufferMap>(p);
                         }))

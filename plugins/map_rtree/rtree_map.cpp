@@ -3,6 +3,7 @@
 // R-tree of their voxel boxes; that tree, never modified again, is the snapshot.
 #include "../map_common/voxel_query_base.hpp"
 
+#include <mavplan/latest_slot.hpp>
 #include <mavplan/map.hpp>
 #include <mavplan/plugin.hpp>
 
@@ -155,16 +156,16 @@ class RTreeMap final : public ObstacleMap {
     } else {
       for (const BBox& v : voxels) tree.insert(v);
     }
-    slot_.publish(std::make_shared<RTreeSnapshot>(grid_.res, std::move(tree)));
+    slot_.put(std::make_shared<RTreeSnapshot>(grid_.res, std::move(tree)));
   }
 
-  ObstacleQueryPtr snapshot() const override { return slot_.get(); }
+  ObstacleQueryPtr snapshot() const override { return slot_.latest().value_or(nullptr); }
 
  private:
   maps::VoxelGrid grid_;
   bool bulk_load_;
-  std::vector<std::uint64_t> keys_;  // writer-only scratch, kept to avoid reallocating
-  maps::SnapshotSlot<RTreeSnapshot> slot_;
+  std::vector<std::uint64_t> keys_;                        // writer-only scratch, kept to avoid reallocating
+  LatestSlot<std::shared_ptr<const RTreeSnapshot>> slot_;  // the published snapshot (latest_slot.hpp)
 };
 
 std::vector<ParamSpec> params() {

@@ -58,6 +58,9 @@ class ConfigNode {
   bool asBool() const;
   std::vector<double> asDoubles(std::size_t count) const;  // a sequence of exactly `count` numbers
   Vec3 asVec3() const;
+  // A number (or each of three) that must be > 0: sizes, radii, resolutions.
+  double asPositive() const;
+  Vec3 asPositiveVec3() const;
   std::vector<Vec3> asVec3List() const;
   // The raw scalar text, as written (for values passed on to OMPL's string parameters).
   std::string scalarText() const;

@@ -32,36 +32,6 @@ struct VelocityCommand {
   double yaw_rate_rps = 0.0;
 };
 
-// What only a simulator knows: collisions of the real body with the real obstacles. A real
-// vehicle has no ground truth (groundTruth() returns nullopt).
-struct GroundTruth {
-  struct Contact {
-    double t_s = 0.0;      // clock time the body entered the obstacle
-    std::string obstacle;  // "ground", "static 12", "moving 1" (the world file's order)
-    Vec3 position = Vec3::Zero();
-  };
-  std::size_t collisions = 0;     // contact events: body entering an obstacle, counted once per entry
-  std::vector<Contact> contacts;  // the first 100 of them
-  double min_clearance_m = std::numeric_limits<double>::infinity();  // body surface to any obstacle
-  double clearance_m = std::numeric_limits<double>::infinity();      // the same, now
-};
-
-// The true world, for pictures of a flight: static obstacles and where moving ones have been.
-struct WorldSketch {
-  struct Shape {
-    enum class Type { Box, Sphere, Cylinder };  // cylinders are vertical
-    Type type = Type::Box;
-    Vec3 center = Vec3::Zero();
-    Vec3 size_m = Vec3::Zero();  // Box: full edge lengths
-    double radius_m = 0.0;       // Sphere, Cylinder
-    double height_m = 0.0;       // Cylinder
-  };
-  Aabb bounds;
-  std::vector<Shape> static_obstacles;
-  std::vector<Shape> moving_obstacles;           // as they are now
-  std::vector<std::vector<Vec3>> moving_tracks;  // centre positions recorded so far, one per obstacle
-};
-
 class DroneInterface {
  public:
   using CloudCallback = std::function<void(const PointCloud& sensor_frame, const Pose& sensor_pose)>;
@@ -84,10 +54,6 @@ class DroneInterface {
 
   // The clock odometry and cloud stamps are on. Default: the wall clock.
   virtual ClockPtr clock() const;
-
-  // Simulators override these; a real vehicle keeps the defaults (nullopt).
-  virtual std::optional<GroundTruth> groundTruth() const { return std::nullopt; }
-  virtual std::optional<WorldSketch> worldSketch() const { return std::nullopt; }
 
   // Starts / stops streaming odometry and clouds to the callbacks (backend threads). start()
   // is called after the callbacks are set and before arm(); stop() is idempotent and joins the

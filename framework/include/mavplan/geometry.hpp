@@ -2,6 +2,7 @@
 // Basic geometric types shared by every plugin kind. World frame: ENU, metres.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <vector>
 
 namespace mavplan {
@@ -45,6 +46,10 @@ struct RobotBody {
   // Radius of the smallest sphere that contains the body.
   double boundingRadius() const { return shape == Shape::Sphere ? radius_m : 0.5 * size_m.norm(); }
 };
+
+// The horizontal part of v (z = 0), and its length.
+inline Vec3 horizontal(const Vec3& v) { return Vec3(v.x(), v.y(), 0.0); }
+inline double horizontalNorm(const Vec3& v) { return std::hypot(v.x(), v.y()); }
 
 // `body` grown by margin_m on every side (the safety margin of conflict checks and replans).
 RobotBody inflated(const RobotBody& body, double margin_m);

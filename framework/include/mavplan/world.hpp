@@ -9,6 +9,7 @@
 // axis, contain every intermediate pose (each pose lies within s/2 of a checked one), with s
 // tied to the world resolution and the body size. See docs/collision.md.
 #include <mavplan/obstacle_query.hpp>
+#include <mavplan/shapes.hpp>
 
 #include <memory>
 #include <string>
@@ -33,6 +34,8 @@ class FclWorld : public ObstacleQuery {
   void addSphere(const Vec3& center, double radius_m, const std::string& name = "");
   // A vertical cylinder (axis along world z) centred at `center`.
   void addCylinder(const Vec3& center, double radius_m, double height_m, const std::string& name = "");
+  // One primitive of shapes.hpp (box, sphere or vertical cylinder).
+  void addShape(const Shape& shape, const std::string& name = "");
   // Occupied leaves of an OctoMap octree (unknown space is free).
   void addOctree(std::shared_ptr<const octomap::OcTree> tree, const std::string& name = "");
   // Each point becomes an occupied voxel of `voxel_size_m` (grid-aligned as in OctoMap).

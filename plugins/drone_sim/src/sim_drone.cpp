@@ -43,18 +43,6 @@ constexpr double kSettledSpeed_mps = 0.1;     // slower than this: take-off is d
 
 enum class Mode { Landed, TakingOff, Flying, Landing, Emergency };
 
-WorldSketch::Shape toSketch(const Shape& s) {
-  WorldSketch::Shape out;
-  out.type = s.type == Shape::Type::Box      ? WorldSketch::Shape::Type::Box
-             : s.type == Shape::Type::Sphere ? WorldSketch::Shape::Type::Sphere
-                                             : WorldSketch::Shape::Type::Cylinder;
-  out.center = s.center;
-  out.size_m = s.size_m;
-  out.radius_m = s.radius_m;
-  out.height_m = s.height_m;
-  return out;
-}
-
 // Next slot of a periodic schedule strictly after `now` (missed slots are skipped).
 double nextSlot(double slot, double period, double now) {
   if (slot > now) return slot;
@@ -271,19 +259,18 @@ void SimDrone::stop() {
   if (impl_->thread.joinable()) impl_->thread.join();
 }
 
-std::optional<GroundTruth> SimDrone::groundTruth() const {
+GroundTruth SimDrone::groundTruth() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->monitor.truth();
 }
 
-std::optional<WorldSketch> SimDrone::worldSketch() const {
+WorldSketch SimDrone::worldSketch() const {
   WorldSketch sketch;
   const World& w = impl_->world;
   sketch.bounds = w.bounds;
-  for (const Shape& s : w.static_obstacles) sketch.static_obstacles.push_back(toSketch(s));
+  sketch.static_obstacles = w.static_obstacles;
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  for (const MovingObstacle& m : w.moving_obstacles)
-    sketch.moving_obstacles.push_back(toSketch(m.at(impl_->t_phys_s)));
+  for (const MovingObstacle& m : w.moving_obstacles) sketch.moving_obstacles.push_back(m.at(impl_->t_phys_s));
   sketch.moving_tracks = impl_->tracks;
   return sketch;
 }

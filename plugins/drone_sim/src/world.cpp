@@ -18,31 +18,6 @@ constexpr double kPi = 3.14159265358979323846;
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
 
-Shape parseShape(const ConfigNode& node, bool with_center) {
-  Shape s;
-  const std::string type = node.required("type").asChoice({"box", "sphere", "cylinder"});
-  if (type == "box") {
-    node.allowOnly(with_center ? std::vector<std::string>{"type", "center", "size"}
-                               : std::vector<std::string>{"type", "size"});
-    s.type = Shape::Type::Box;
-    s.size_m = node.required("size").asVec3();
-    if ((s.size_m.array() <= 0.0).any()) node.required("size").fail("every box side must be > 0");
-  } else if (type == "sphere") {
-    node.allowOnly(with_center ? std::vector<std::string>{"type", "center", "radius"}
-                               : std::vector<std::string>{"type", "radius"});
-    s.type = Shape::Type::Sphere;
-    s.radius_m = node.required("radius").asDouble(1e-6);
-  } else {
-    node.allowOnly(with_center ? std::vector<std::string>{"type", "center", "radius", "height"}
-                               : std::vector<std::string>{"type", "radius", "height"});
-    s.type = Shape::Type::Cylinder;
-    s.radius_m = node.required("radius").asDouble(1e-6);
-    s.height_m = node.required("height").asDouble(1e-6);
-  }
-  if (with_center) s.center = node.required("center").asVec3();
-  return s;
-}
-
 // [lo, hi] written as a two-number list.
 std::pair<double, double> parseRange(const ConfigNode& node, double min) {
   const std::vector<double> v = node.asDoubles(2);
@@ -127,25 +102,6 @@ Vec3 alongLoop(const std::vector<Vec3>& points, double s) {
 
 }  // namespace
 
-double signedDistance(const Shape& shape, const Vec3& p) {
-  const Vec3 d = p - shape.center;
-  switch (shape.type) {
-    case Shape::Type::Sphere:
-      return d.norm() - shape.radius_m;
-    case Shape::Type::Box: {
-      const Vec3 q = d.cwiseAbs() - 0.5 * shape.size_m;
-      return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
-    }
-    case Shape::Type::Cylinder: {
-      // 2-D box SDF in (radial distance, height) coordinates: exact for a capped cylinder.
-      const double qr = std::hypot(d.x(), d.y()) - shape.radius_m;
-      const double qz = std::abs(d.z()) - 0.5 * shape.height_m;
-      return std::hypot(std::max(qr, 0.0), std::max(qz, 0.0)) + std::min(std::max(qr, qz), 0.0);
-    }
-  }
-  return 0.0;
-}
-
 Vec3 motionPosition(const Motion& m, double t_s) {
   const double s = m.speed_mps * (t_s + m.time_offset_s);
   switch (m.pattern) {
@@ -215,7 +171,7 @@ World parseWorld(const ConfigNode& node, std::uint64_t seed) {
   if (!(w.bounds.max.array() > w.bounds.min.array()).all()) bounds.fail("max must exceed min on every axis");
   w.ground = node.getBool("ground", true);
   if (auto obstacles = node.optional("obstacles"))
-    for (const ConfigNode& o : obstacles->elements()) w.static_obstacles.push_back(parseShape(o, true));
+    for (const ConfigNode& o : obstacles->elements()) w.static_obstacles.push_back(readShape(o));
   if (auto forests = node.optional("forests")) {
     std::uint64_t index = 0;
     for (const ConfigNode& f : forests->elements()) {
@@ -233,7 +189,7 @@ World parseWorld(const ConfigNode& node, std::uint64_t seed) {
     for (const ConfigNode& m : movers->elements()) {
       m.allowOnly({"shape", "motion"});
       MovingObstacle mo;
-      mo.shape = parseShape(m.required("shape"), false);
+      mo.shape = readShape(m.required("shape"), false);
       mo.motion = parseMotion(m.required("motion"));
       w.moving_obstacles.push_back(mo);
     }

@@ -22,10 +22,14 @@
 #include <mavplan/config.hpp>
 #include <mavplan/executive/executive.hpp>
 #include <mavplan/executive/replanner.hpp>
+#include <mavplan/perception/pipeline_config.hpp>
+#include <mavplan/plugin_loader.hpp>
+#include <mavplan/simulation_truth.hpp>
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -38,16 +42,20 @@ struct MissionSpec {
   ParamValues drone_params;  // validated against the plugin's specs
   std::string map_type;
   ParamValues map_params;
-  std::optional<ConfigNode> perception;  // the perception block (readPipelineConfig); none: transform only
-  std::string planners_file;             // registry file; empty: PlannerRegistry::defaultFile()
+  std::optional<perception::PipelineConfig> perception;  // none: clouds only transformed to the world
+  // The catalog the drone and map types were found in; runMission makes them from it.
+  std::shared_ptr<const PluginCatalog> catalog;
+  std::string planners_file;  // registry file; empty: PlannerRegistry::defaultFile()
   ExecutiveConfig executive;
   ReplannerConfig replanner;
   Path3 waypoints;
 };
 
 // Throws ConfigError (file:line:col, key path) on any bad or unknown key, unknown plugin type
-// (listing the known ones) or bad parameter value.
-MissionSpec loadMission(const std::string& path);
+// (listing the known ones) or bad parameter value. Plugin types are looked up in `catalog`,
+// or without one in a catalog over the default search path ($MAVPLAN_PLUGIN_PATH, the
+// install's plugin directory) made for this mission.
+MissionSpec loadMission(const std::string& path, std::shared_ptr<const PluginCatalog> catalog = nullptr);
 
 struct MissionOptions {
   std::optional<std::uint64_t> seed;   // drone `seed` param and OMPL's RNG

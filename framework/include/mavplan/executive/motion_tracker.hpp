@@ -1,5 +1,6 @@
 #pragma once
-// Motion awareness for the replanning executive (pure logic, no threads):
+// Motion awareness for the replanning executive (pure logic, no threads). This header: the
+// settings and steps 1-2; step 3 is predicted_obstacles.hpp, step 4 safety.hpp (evasion).
 //   1. clusterPoints(): one lidar scan in the world frame -> compact clusters (voxel grid,
 //      26-connected components; the ground and wide clusters such as walls are dropped);
 //   2. MotionTracker: clusters of consecutive scans associated by nearest centroid; a track's
@@ -112,33 +113,5 @@ class MotionTracker {
   std::vector<Track> tracks_;
   int next_id_ = 1;
 };
-
-// Horizontal distance from p to the segment a-b (z ignored).
-double distanceToSegment2d(const Vec3& p, const Vec3& a, const Vec3& b);
-// Horizontal distance between segments a0-a1 and b0-b1 (z ignored).
-double segmentDistance2d(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1);
-
-// `base` plus the movers' predicted occupancy as seen from the vehicle at `origin` at `now_s`.
-// extra_margin_m widens every mover by that much from 1 m out (ramping in from zero at the
-// origin, so the vehicle's own position is judged as the conflict check judges it).
-ObstacleQueryPtr predictMovers(ObstacleQueryPtr base, std::vector<MovingObstacle> movers, const Vec3& origin,
-                               double now_s, const MotionConfig& config, double extra_margin_m = 0.0);
-
-struct EvasionDecision {
-  bool evade = false;
-  Vec3 direction = Vec3::Zero();  // unit, horizontal
-  int mover_id = 0;
-  double time_to_closest_s = 0.0;
-  // Body surface to mover surface at the closest approach, over the movers still closing in (a
-  // mover whose closest approach is now, not touching, is moving away and does not count).
-  double predicted_gap_m = 0.0;
-};
-// Vehicle at `p` with velocity `velocity_mps`; `map` (may be null) vetoes escape directions
-// blocked, for the body plus map_margin_m, from 0.4 m out (the mover's own mapped points sit
-// beside the body) to max(0.5 m, the distance the escape covers in 1 s).
-EvasionDecision chooseEvasion(const Vec3& p, const Vec3& velocity_mps,
-                              const std::vector<MovingObstacle>& movers, double now_s, const RobotBody& body,
-                              const ObstacleQuery* map, const MotionConfig& config,
-                              double map_margin_m = 0.0);
 
 }  // namespace mavplan::executive

@@ -1,8 +1,8 @@
 #pragma once
 // The executive's safety layer as pure functions (no threads, no state of their own): the
-// watchdog, the braking-distance speed cap, the escape target and the closing-in test. The
-// estimator thread applies them every cycle; evasion of tracked movers is chooseEvasion()
-// (motion_tracker.hpp).
+// watchdog, the braking-distance speed cap, the escape target, the closing-in test and the
+// evasion of tracked movers. The estimator thread applies them every cycle.
+#include <mavplan/executive/motion_tracker.hpp>
 #include <mavplan/obstacle_query.hpp>
 
 #include <deque>
@@ -46,5 +46,22 @@ std::optional<Vec3> escapeTarget(const Vec3& p, const ObstacleQuery* mapped, con
 // last_clearance_m (dt_s ago) to clearance_m.
 bool closingIn(double last_clearance_m, double clearance_m, double dt_s, double own_speed_mps,
                double time_to_contact_s);
+
+struct EvasionDecision {
+  bool evade = false;
+  Vec3 direction = Vec3::Zero();  // unit, horizontal
+  int mover_id = 0;
+  double time_to_closest_s = 0.0;
+  // Body surface to mover surface at the closest approach, over the movers still closing in (a
+  // mover whose closest approach is now, not touching, is moving away and does not count).
+  double predicted_gap_m = 0.0;
+};
+// Vehicle at `p` with velocity `velocity_mps`; `map` (may be null) vetoes escape directions
+// blocked, for the body plus map_margin_m, from 0.4 m out (the mover's own mapped points sit
+// beside the body) to max(0.5 m, the distance the escape covers in 1 s).
+EvasionDecision chooseEvasion(const Vec3& p, const Vec3& velocity_mps,
+                              const std::vector<MovingObstacle>& movers, double now_s, const RobotBody& body,
+                              const ObstacleQuery* map, const MotionConfig& config,
+                              double map_margin_m = 0.0);
 
 }  // namespace mavplan::executive

@@ -3,6 +3,7 @@
 // the ground, static primitives and moving obstacles at the current time. Plain value type.
 #include <mavplan/drone.hpp>
 #include <mavplan/sim/world.hpp>
+#include <mavplan/simulation_truth.hpp>
 
 #include <vector>
 

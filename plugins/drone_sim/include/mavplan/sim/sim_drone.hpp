@@ -8,6 +8,7 @@
 #include <mavplan/sim/lidar.hpp>
 #include <mavplan/sim/vehicle.hpp>
 #include <mavplan/sim/world.hpp>
+#include <mavplan/simulation_truth.hpp>
 
 #include <cstdint>
 #include <memory>
@@ -43,7 +44,7 @@ struct SimDroneConfig {
 std::vector<ParamSpec> simDroneParamSpecs();
 SimDroneConfig simDroneConfigFromParams(const ParamValues& params);
 
-class SimDrone final : public DroneInterface {
+class SimDrone final : public DroneInterface, public SimulationTruth {
  public:
   SimDrone(const SimDroneConfig& config, World world);
   // From plugin params: world_file (empty: ground only) plus the config.
@@ -51,8 +52,8 @@ class SimDrone final : public DroneInterface {
   ~SimDrone() override;  // calls stop()
 
   ClockPtr clock() const override;
-  std::optional<GroundTruth> groundTruth() const override;
-  std::optional<WorldSketch> worldSketch() const override;
+  GroundTruth groundTruth() const override;
+  WorldSketch worldSketch() const override;
   void start() override;  // starts the sim thread (once; later calls do nothing)
   void stop() override;   // joins it; idempotent
 

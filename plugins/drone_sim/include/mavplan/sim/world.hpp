@@ -3,6 +3,7 @@
 // moving obstacles with motion patterns. Loaded from a world YAML (see plugins/drone_sim/README.md);
 // the same file and seed always give the same world.
 #include <mavplan/geometry.hpp>
+#include <mavplan/shapes.hpp>
 
 #include <cstdint>
 #include <string>
@@ -14,23 +15,9 @@ class ConfigNode;
 
 namespace mavplan::sim {
 
-// A primitive. `center` is the geometric centre (a cylinder is vertical, centred mid-height).
-struct Shape {
-  enum class Type { Box, Sphere, Cylinder };
-  Type type = Type::Box;
-  Vec3 center = Vec3::Zero();
-  Vec3 size_m = Vec3::Zero();  // Box: full edge lengths
-  double radius_m = 0.0;       // Sphere, Cylinder
-  double height_m = 0.0;       // Cylinder
-  Shape movedTo(const Vec3& c) const {
-    Shape s = *this;
-    s.center = c;
-    return s;
-  }
-};
-
-// Signed distance from `p` to the surface of `shape`: negative inside. Exact for all three.
-double signedDistance(const Shape& shape, const Vec3& p);
+// The shared primitives (mavplan/shapes.hpp): Shape, signedDistance.
+using mavplan::Shape;
+using mavplan::signedDistance;
 
 // How a moving obstacle's centre moves; positions are a pure function of time, so any thread
 // can evaluate them without shared state.

@@ -1,0 +1,106 @@
+// Evading a mover closing in on the vehicle (see chooseEvasion in safety.hpp).
+#include <mavplan/executive/predicted_obstacles.hpp>
+#include <mavplan/executive/safety.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mavplan::executive {
+
+namespace {
+// Smallest body-to-mover gap over [0, horizon] with the vehicle moving at constant `velocity`
+// (climbing or descending with it too: a vehicle coming down onto a mover's top is a threat).
+double minGap(const Vec3& p, const Vec3& velocity, const MovingObstacle& m, double now_s, double body_r,
+              double horizon_s, double* at_s = nullptr) {
+  double best = std::numeric_limits<double>::infinity();
+  for (double t = 0.0; t <= horizon_s + 1e-9; t += 0.1) {
+    const Vec3 q = p + velocity * t;
+    if (q.z() < m.z_min - body_r || q.z() > m.z_max + body_r) continue;
+    const double gap = horizontalNorm(q - m.centerAt(now_s + t)) - m.radius_m - body_r;
+    if (gap < best) {
+      best = gap;
+      if (at_s) *at_s = t;
+    }
+  }
+  return best;
+}
+// The same for a vehicle that accelerates at accel_mps2 from `velocity` toward `target_velocity`
+// (horizontal) and then holds it.
+double minGapAccelerating(const Vec3& p, const Vec3& velocity, const Vec3& target_velocity, double accel_mps2,
+                          const MovingObstacle& m, double now_s, double body_r, double horizon_s) {
+  double best = std::numeric_limits<double>::infinity();
+  if (p.z() < m.z_min - body_r || p.z() > m.z_max + body_r) return best;
+  const double dt = 0.05;
+  Vec3 q = p, v = velocity;
+  for (double t = 0.0; t <= horizon_s + 1e-9; t += dt) {
+    best = std::min(best, horizontalNorm(q - m.centerAt(now_s + t)) - m.radius_m - body_r);
+    Vec3 dv = target_velocity - v;
+    if (dv.norm() > accel_mps2 * dt) dv *= accel_mps2 * dt / dv.norm();
+    q += (v + 0.5 * dv) * dt;
+    v += dv;
+  }
+  return best;
+}
+}  // namespace
+
+EvasionDecision chooseEvasion(const Vec3& p, const Vec3& velocity_mps,
+                              const std::vector<MovingObstacle>& movers, double now_s, const RobotBody& body,
+                              const ObstacleQuery* map, const MotionConfig& config, double map_margin_m) {
+  EvasionDecision d;
+  const RobotBody map_body = inflated(body, map_margin_m);  // static obstacles keep the planned margin
+  const double r = body.boundingRadius();
+  double worst = std::numeric_limits<double>::infinity();
+  for (const MovingObstacle& m : movers) {
+    double at = 0.0;
+    const double gap = minGap(p, velocity_mps, m, now_s, r, config.evade_horizon_s, &at);
+    // Closest now and not touching: the gap only grows from here, fleeing gains nothing (it
+    // made a vehicle beside a passing mover flip between evading and following for seconds).
+    if (at <= 0.0 && gap > 0.0) continue;
+    if (gap < worst) {
+      worst = gap;
+      d.mover_id = m.id;
+      d.time_to_closest_s = at;
+    }
+  }
+  d.predicted_gap_m = worst;
+  if (!(worst < config.evade_distance_m)) return d;
+  d.evade = true;
+  // 16 horizontal directions, free in the map for 1 s of escape. Any keeping at least
+  // 2 x evade_distance_m from every mover over the horizon is safe; among those, the most
+  // perpendicular to the threatening mover's velocity (out of its line of motion rather than
+  // racing ahead of it); if none is safe, the one keeping the most room.
+  const double safe_gap = 2.0 * config.evade_distance_m + 0.1;
+  Vec3 threat_dir = Vec3::Zero();
+  for (const MovingObstacle& m : movers)
+    if (m.id == d.mover_id && horizontalNorm(m.velocity_mps) > 1e-9)
+      threat_dir = horizontal(m.velocity_mps).normalized();
+  double best_capped = -std::numeric_limits<double>::infinity(), best_perp = -1.0, best_raw = best_capped;
+  for (int k = 0; k < 16; ++k) {
+    const double a = k * M_PI / 8.0;
+    const Vec3 dir(std::cos(a), std::sin(a), 0.0);
+    // From a little way out: the mover's own points (in the map, beside the body) must not
+    // veto every direction.
+    if (map && !map->isSegmentFree(p + dir * 0.4, p + dir * std::max(0.5, config.evade_speed_mps), map_body))
+      continue;
+    double score = std::numeric_limits<double>::infinity();
+    for (const MovingObstacle& m : movers)
+      score =
+          std::min(score, minGapAccelerating(p, horizontal(velocity_mps), dir * config.evade_speed_mps,
+                                             config.evade_accel_mps2, m, now_s, r, config.evade_horizon_s));
+    const double capped = std::min(score, safe_gap);
+    const double perp = std::abs(dir.x() * threat_dir.y() - dir.y() * threat_dir.x());
+    const bool better = capped > best_capped + 1e-6 ||
+                        (capped > best_capped - 1e-6 &&
+                         (perp > best_perp + 1e-6 || (perp > best_perp - 1e-6 && score > best_raw + 1e-6)));
+    if (better) {
+      best_capped = capped;
+      best_perp = perp;
+      best_raw = score;
+      d.direction = dir;
+    }
+  }
+  return d;  // direction stays zero when every direction is blocked: the caller holds
+}
+
+}  // namespace mavplan::executive

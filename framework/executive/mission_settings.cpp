@@ -1,0 +1,248 @@
+// Every framework setting of a mission file: key, member, unit, accepted range, meaning; and
+// the config structs' validate(), which check those ranges plus the rules that tie settings
+// together. The defaults are the structs' own (executive.hpp, replanner.hpp,
+// trajectory_estimator.hpp, command_generator.hpp, motion_tracker.hpp).
+#include <mavplan/executive/mission_settings.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace mavplan::executive {
+
+namespace {
+using E = EstimatorConfig;
+using C = ControllerConfig;
+using X = ExecutiveConfig;
+using R = ReplannerConfig;
+using M = MotionConfig;
+constexpr double kInf = ConfigNode::kInf;
+}  // namespace
+
+const SettingTable<EstimatorConfig>& estimatorSettings() {
+  static const SettingTable<E> table{
+      {"split_distance_m", &E::split_distance_m, "m", 0.01, 1e4,
+       "Eq. 1: longest segment after splitting the waypoints"},
+      {"replanning_distance_m", &E::replanning_distance_m, "m", 0.1, 1e4,
+       "length of the T_online window along the path"},
+      {"delta_m", &E::delta_m, "m", 0.01, 100, "pop P_next when the vehicle is closer than this"},
+      {"obs_avoid_distance_m", &E::obs_avoid_distance_m, "m", 0.1, 1e4,
+       "the avoid zone: how far along T_online each cycle checks for obstacles (≤ replanning distance)"},
+      {"spline_step_m", &E::spline_step_m, "m", 0.01, 100, "sampling step of the T_target B-spline"},
+      {"spline_degree", &E::spline_degree, "", 1, 5, "the paper's quadratic (order 3) normalised B-spline"},
+      {"safety_margin_m", &E::safety_margin_m, "m", 0.0, 100,
+       "added to the body radius for conflict checks and replans"},
+      {"margin_exit_m", &E::margin_exit_m, "m", 0.0, 100,
+       "a vehicle already inside the margin (drifted, or a mover's prediction reaches it) can only leave by "
+       "crossing it: this much of T_online from P_current is checked with the plain body until it first "
+       "reaches a point clear of the margin (0: always the inflated body, which makes the replan's own exit "
+       "hop a conflict at 0 m)"},
+  };
+  return table;
+}
+
+const SettingTable<ControllerConfig>& controllerSettings() {
+  static const SettingTable<C> table{
+      {"max_speed_mps", &C::max_speed_mps, "m/s", 0.01, 100, "speed limit of the velocity command"},
+      {"max_accel_mps2", &C::max_accel_mps2, "m/s²", 0.01, 100,
+       "change of the command per second; also slows for turns (v² = a/curvature) and the goal (v² = 2ad)"},
+      {"max_yaw_rate_rps", &C::max_yaw_rate_rps, "rad/s", 0.01, 100,
+       "yaw-rate limit; the yaw rate turns the vehicle to face its travel"},
+      {"yaw_gain_per_s", &C::yaw_gain_per_s, "1/s", 0.01, 100,
+       "yaw rate = gain × heading error, then limited"},
+      {"command_rate_hz", &C::command_rate_hz, "Hz", 0.1, 1000,
+       "the command thread's rate (the paper's 15 Hz), kept whatever the planner does"},
+  };
+  return table;
+}
+
+const SettingTable<ExecutiveConfig>& executiveSettings() {
+  static const SettingTable<X> table{
+      {"odometry_rate_hz", &X::odometry_rate_hz, "Hz", 0.1, 1000, "P_current update rate"},
+      {"estimator_rate_hz", &X::estimator_rate_hz, "Hz", 0.1, 1000, "estimator cycles per second"},
+      {"takeoff_altitude_m", &X::takeoff_altitude_m, "m", 0.01, 1e4, "take-off altitude",
+       "first waypoint's z"},
+      {"keep_flying_while_replanning", &X::keep_flying_while_replanning, "", -kInf, kInf,
+       "false: zero velocity while a replan is in flight (the paper); true: keep flying the old path while "
+       "its "
+       "first conflict is further than `keep_flying_min_distance_m`"},
+      {"keep_flying_min_distance_m", &X::keep_flying_min_distance_m, "m", 0.01, 1e3, "see above"},
+      {"fail_safe_distance_m", &X::fail_safe_distance_m, "m", 0.0, 100,
+       "a mapped obstacle closer than this to the body: emergency stop, then back away along the flown path; "
+       "must be below `safety_margin_m` (planned paths keep that margin, so a larger fail-safe would fire on "
+       "them)"},
+      {"escape_speed_mps", &X::escape_speed_mps, "m/s", 0.01, 100, "speed of backing away"},
+      {"clearance_brake_mps2", &X::clearance_brake_mps2, "m/s²", 0.0, 100,
+       "the speed toward the nearest mapped obstacle is capped so that braking at this deceleration stops "
+       "the "
+       "vehicle before it is `fail_safe_distance_m` away (speed past or away from it is not capped; floor "
+       "0.2 m/s; 0: off). Below the controller's limit because the vehicle's response lags its commands"},
+      {"evade_time_to_contact_s", &X::evade_time_to_contact_s, "s", 0.0, 100,
+       "experimental: a mapped obstacle closing in faster than the vehicle's own speed explains, due to "
+       "touch "
+       "within this time, also triggers the escape (0: off)"},
+      {"retry_delay_s", &X::retry_delay_s, "s", 0.001, 1e3,
+       "hover this long after a failed replan before asking again"},
+      {"max_consecutive_failures", &X::max_consecutive_failures, "", 1, 1e6, "then the mission fails"},
+      {"backoff_after_failures", &X::backoff_after_failures, "", 0, 1e6,
+       "every this many consecutive replan failures, back off along the flown path before retrying (0: "
+       "never)"},
+      {"backoff_s", &X::backoff_s, "s", 0.01, 1e3, "how long that back-off lasts (at `escape_speed_mps`)"},
+  };
+  return table;
+}
+
+const SettingTable<ReplannerConfig>& replannerSettings() {
+  static const SettingTable<R> table{
+      {"planner_time_limit_s", &R::time_limit_s, "s", 0.001, 1e3, "per replan"},
+      {"planning_margin_m", &R::bounds_margin_m, "m", 0.0, 1e3,
+       "the planning volume: the request's points ± this"},
+      {"min_altitude_m", &R::min_altitude_m, "m", -1e4, 1e4,
+       "floor of the planning volume; the perception pipeline removes the ground from the map, so the floor "
+       "is "
+       "what keeps replans off it (body + margin + tracking slack)"},
+      {"max_altitude_m", &R::max_altitude_m, "m", -1e4, 1e9, "ceiling of the planning volume", "none"},
+      {"fallback_planner", &R::fallback_planner_id, "", -kInf, kInf,
+       "registry id tried when the mission's planner fails a replan (same time limit, body and volume); "
+       "`\"\"`: none"},
+      {"primary_time_limit_s", &R::primary_time_limit_s, "s", 0.0, 1e3,
+       "with a fallback planner: the mission's planner gets this much of `planner_time_limit_s` and the "
+       "fallback the rest (0: each gets the whole limit)"},
+      {"start_escape_m", &R::start_escape_m, "m", 0.0, 100,
+       "a replan whose start lies inside the safety margin plans from the nearest point clear of it within "
+       "this distance (a straight hop, free for the plain body, is prepended); 0: no hop. When the start "
+       "(after the hop) or the goal is still inside the margin, the replan keeps half the margin if both fit "
+       "it, else the plain body; the `replan` event gives the margin used"},
+  };
+  return table;
+}
+
+const SettingTable<MotionConfig>& motionSettings() {
+  static const SettingTable<M> table{
+      {"enabled", &M::enabled, "", -kInf, kInf, "false: the paper's behaviour",
+       "true when the block is present"},
+      {"voxel_m", &M::voxel_m, "m", 0.01, 10, "clustering grid (26-connected voxels)"},
+      {"min_height_m", &M::min_height_m, "m", -1e4, 1e4, "points below are ground"},
+      {"max_range_m", &M::max_range_m, "m", 0.1, 1e3, "points further from the sensor are not clustered"},
+      {"max_cluster_extent_m", &M::max_cluster_extent_m, "m", 0.01, 100,
+       "wider clusters (walls, merged trunks) are never movers"},
+      {"min_cluster_points", &M::min_cluster_points, "", 1, 1e6, "smaller clusters are noise"},
+      {"fov_up_deg", &M::fov_up_deg, "deg", -90, 90,
+       "top of the lidar's vertical field of view (VLP-16); set it to your sensor's"},
+      {"fov_down_deg", &M::fov_down_deg, "deg", -90, 90, "bottom of that view"},
+      {"fov_edge_deg", &M::fov_edge_deg, "deg", 0, 90,
+       "a cluster reaching within this of the top (bottom) edge of that view may go on above (below) it: the "
+       "mover's height is unbounded that way, so no replan tries to pass over (under) it"},
+      {"association_gate_m", &M::association_gate_m, "m", 0.01, 100,
+       "a cluster continues the nearest track (at its predicted position) within this"},
+      {"velocity_window_s", &M::velocity_window_s, "s", 0.01, 100,
+       "centroid history used for the velocity fit"},
+      {"min_track_span_s", &M::min_track_span_s, "s", 0.01, 100,
+       "history needed before a velocity is trusted"},
+      {"min_speed_mps", &M::min_speed_mps, "m/s", 0.001, 100,
+       "slower tracks are static (the visible face of a trunk wobbles as the vehicle moves)"},
+      {"max_speed_mps", &M::max_speed_mps, "m/s", 0.01, 1000,
+       "faster tracks are wrong associations, ignored"},
+      {"track_timeout_s", &M::track_timeout_s, "s", 0.01, 100, "a track unseen this long is dropped"},
+      {"inflation_m", &M::inflation_m, "m", 0.0, 100,
+       "added to a mover's measured radius (the lidar sees one face)"},
+      {"prediction_horizon_s", &M::prediction_horizon_s, "s", 0.01, 1000,
+       "how far ahead movers are predicted"},
+      {"early_slack_s", &M::early_slack_s, "s", 0.0, 1000,
+       "a mover blocks a point from this long before the vehicle's earliest arrival (the mover may be slower "
+       "than its fit)"},
+      {"late_slack_s", &M::late_slack_s, "s", 0.0, 1000,
+       "and until this long after it (the vehicle accelerates from a hover, turns, detours)"},
+      {"slack_growth", &M::slack_growth, "s/s", 0.0, 0.99,
+       "both slacks grow by this per second of arrival time (predictions get less certain further out)"},
+      {"planning_speed_mps", &M::planning_speed_mps, "m/s", 0.01, 100,
+       "vehicle speed assumed for arrival times", "`controller.max_speed_mps`"},
+      {"plan_margin_m", &M::plan_margin_m, "m", 0.0, 100,
+       "replans keep this much more from each predicted mover than the conflict check (hysteresis: a path "
+       "grazing a prediction is in conflict again as soon as the mover moves on)"},
+      {"evade_horizon_s", &M::evade_horizon_s, "s", 0.01, 100, "look-ahead of the evasion check"},
+      {"evade_distance_m", &M::evade_distance_m, "m", 0.0, 100,
+       "predicted body-to-mover gap that triggers evasion"},
+      {"evade_speed_mps", &M::evade_speed_mps, "m/s", 0.01, 100, "escape speed",
+       "`controller.max_speed_mps`"},
+      {"evade_accel_mps2", &M::evade_accel_mps2, "m/s²", 0.01, 100,
+       "the vehicle's acceleration when escape directions are scored: it reaches the escape speed from its "
+       "current velocity, not at once, so fleeing along a mover's own line of motion scores as badly as it "
+       "ends",
+       "`controller.max_accel_mps2`"},
+  };
+  return table;
+}
+
+const SettingTable<ExecutiveConfig>& timeoutSettings() {
+  static const SettingTable<X> table{
+      {"mission_s", &X::mission_timeout_s, "s", 0.1, 1e7, "from take-off; then the mission fails"},
+      {"odometry_s", &X::odometry_timeout_s, "s", 0.001, 1e4, "no odometry this long: hover"},
+      {"clouds_s", &X::cloud_timeout_s, "s", 0.001, 1e4, "no cloud this long: hover (blind)"},
+      {"planner_s", &X::planner_timeout_s, "s (wall)", 0.001, 1e4,
+       "a replan taking longer counts as failed: hover and retry"},
+      {"first_odometry_s", &X::first_odometry_timeout_s, "s", 0.001, 1e4,
+       "waiting for the drone's first odometry"},
+  };
+  return table;
+}
+
+// ---- validation: the tables' ranges, then the rules between settings
+
+void EstimatorConfig::validate() const {
+  checkSettings(estimatorSettings(), *this, "estimator");
+  if (obs_avoid_distance_m > replanning_distance_m)
+    throw std::invalid_argument("estimator: obs_avoid_distance_m (" + std::to_string(obs_avoid_distance_m) +
+                                ") must not exceed replanning_distance_m (" +
+                                std::to_string(replanning_distance_m) + ")");
+}
+
+void ControllerConfig::validate() const {
+  checkSettings(controllerSettings(), *this, "controller");
+  if (!(std::isfinite(min_yaw_speed_mps) && min_yaw_speed_mps >= 0.0))  // not a mission key
+    throw std::invalid_argument("controller: min_yaw_speed_mps must be >= 0");
+}
+
+void MotionConfig::validate() const {
+  checkSettings(motionSettings(), *this, "motion");
+  if (!(fov_down_deg < fov_up_deg)) throw std::invalid_argument("motion: need fov_down_deg < fov_up_deg");
+  if (min_track_span_s > velocity_window_s)
+    throw std::invalid_argument("motion: min_track_span_s must not exceed velocity_window_s");
+  if (min_speed_mps >= max_speed_mps)
+    throw std::invalid_argument("motion: min_speed_mps must be below max_speed_mps");
+}
+
+void ExecutiveConfig::validate() const {
+  estimator.validate();
+  controller.validate();
+  motion.validate();
+  checkSettings(executiveSettings(), *this, "executive");
+  checkSettings(timeoutSettings(), *this, "timeouts");
+  // Planned paths keep safety_margin_m; a fail-safe at or above it would fire on them and loop.
+  if (fail_safe_distance_m >= estimator.safety_margin_m && fail_safe_distance_m > 0.0)
+    throw std::invalid_argument("executive: fail_safe_distance_m (" + std::to_string(fail_safe_distance_m) +
+                                ") must be smaller than estimator.safety_margin_m (" +
+                                std::to_string(estimator.safety_margin_m) + ")");
+}
+
+std::vector<std::string> settingsBlocks() {
+  return {"estimator", "controller", "executive", "motion", "timeouts"};
+}
+
+std::string missionSettingsMarkdown(const std::string& block) {
+  std::string rows;
+  if (block == "estimator")
+    rows = settingsRows(estimatorSettings());
+  else if (block == "controller")
+    rows = settingsRows(controllerSettings());
+  else if (block == "executive")
+    rows = settingsRows(executiveSettings()) + settingsRows(replannerSettings());
+  else if (block == "motion")
+    rows = settingsRows(motionSettings());
+  else if (block == "timeouts")
+    rows = settingsRows(timeoutSettings());
+  else
+    throw std::invalid_argument("no settings block '" + block + "'; blocks: " + joinList(settingsBlocks()));
+  return kSettingsTableHeader + rows;
+}
+
+}  // namespace mavplan::executive

@@ -1,0 +1,160 @@
+// Movers' predicted occupancy wrapped around a map snapshot (see predicted_obstacles.hpp).
+#include <mavplan/executive/predicted_obstacles.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mavplan::executive {
+
+// ------------------------------------------------------------------ geometry
+double distanceToSegment2d(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Eigen::Vector2d pp(p.x(), p.y()), aa(a.x(), a.y()), ab(b.x() - a.x(), b.y() - a.y());
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((pp - aa).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (pp - (aa + s * ab)).norm();
+}
+
+double segmentDistance2d(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1) {
+  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+    return u.x() * v.y() - u.y() * v.x();
+  };
+  const Eigen::Vector2d p(a0.x(), a0.y()), r(a1.x() - a0.x(), a1.y() - a0.y()), q(b0.x(), b0.y()),
+      s(b1.x() - b0.x(), b1.y() - b0.y());
+  const double den = cross(r, s);
+  if (std::abs(den) > 1e-12) {  // proper crossing -> 0
+    const double t = cross(q - p, s) / den, u = cross(q - p, r) / den;
+    if (t >= 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0) return 0.0;
+  }
+  return std::min({distanceToSegment2d(a0, b0, b1), distanceToSegment2d(a1, b0, b1),
+                   distanceToSegment2d(b0, a0, a1), distanceToSegment2d(b1, a0, a1)});
+}
+
+// ------------------------------------------------------------------ prediction
+namespace {
+class PredictedQuery final : public ObstacleQuery {
+ public:
+  PredictedQuery(ObstacleQueryPtr base, std::vector<MovingObstacle> movers, const Vec3& origin, double now_s,
+                 const MotionConfig& c, double extra_margin_m)
+      : base_(std::move(base)),
+        movers_(std::move(movers)),
+        origin_(origin),
+        now_(now_s),
+        config_(c),
+        extra_margin_m_(extra_margin_m) {}
+
+  bool isFree(const Vec3& p, const RobotBody& body) const override {
+    return base_->isFree(p, body) && moverGap(p, body.boundingRadius()) > 0.0;
+  }
+  bool isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const override {
+    if (!base_->isSegmentFree(a, b, body)) return false;
+    const double r = body.boundingRadius();
+    for (const MovingObstacle& m : movers_) {
+      if (std::max(a.z(), b.z()) < m.z_min - r || std::min(a.z(), b.z()) > m.z_max + r) continue;
+      // The whole segment against the mover's sweep over every time the segment could be
+      // flown: free there is free. Otherwise time it piece by piece (each piece against the
+      // stretch the mover sweeps while the vehicle could be on that piece).
+      // (The whole-segment test takes the full extra margin so it never passes a piece that the
+      // piece test, with its ramped margin, would block.)
+      if (!pieceHits(m, a, b, r + extra_margin_m_)) continue;
+      const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kPieceM)));
+      for (int i = 0; i < pieces; ++i) {
+        const Vec3 p0 = a + (b - a) * (double(i) / pieces), p1 = a + (b - a) * (double(i + 1) / pieces);
+        if (pieceHits(m, p0, p1, r + extraMargin(distanceToSegment2d(origin_, p0, p1)))) return false;
+      }
+    }
+    return true;
+  }
+  double clearance(const Vec3& p, const RobotBody& body) const override {
+    return std::min(base_->clearance(p, body), moverGap(p, body.boundingRadius()));
+  }
+  std::optional<NearestObstacle> nearestObstacle(const Vec3& p) const override {
+    std::optional<NearestObstacle> best = base_->nearestObstacle(p);
+    for (const MovingObstacle& m : movers_) {
+      const auto point = closestMoverPoint(m, p);
+      if (!point) continue;
+      const double d = (*point - p).norm();
+      if (!best || d < best->distance_m) best = NearestObstacle{*point, d};
+    }
+    return best;
+  }
+  std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const override {
+    std::vector<Vec3> out = base_->obstaclesWithin(center, radius_m);
+    for (const MovingObstacle& m : movers_) {
+      const auto point = closestMoverPoint(m, center);
+      if (point && (*point - center).norm() <= radius_m) out.push_back(*point);
+    }
+    return out;
+  }
+  double resolution_m() const override { return base_->resolution_m(); }
+
+ private:
+  // Pieces a segment is timed in: at 1.5 m/s a piece takes ~0.17 s, well inside the slack.
+  static constexpr double kPieceM = 0.25;
+  // The piece a-b comes (horizontally) within m's radius + reach_m of where m is while the
+  // vehicle could be on the piece.
+  bool pieceHits(const MovingObstacle& m, const Vec3& a, const Vec3& b, double reach_m) const {
+    const double t_min = distanceToSegment2d(origin_, a, b) / config_.planning_speed_mps;
+    const double t_max =
+        std::max(horizontalNorm(a - origin_), horizontalNorm(b - origin_)) / config_.planning_speed_mps;
+    Vec3 s0, s1;
+    return sweep(m, t_min, t_max, s0, s1) && segmentDistance2d(a, b, s0, s1) < m.radius_m + reach_m;
+  }
+  // extra_margin_m at distance d from the vehicle (ramped in over the first kRampM).
+  static constexpr double kRampM = 1.0;
+  double extraMargin(double d) const { return extra_margin_m_ * std::min(1.0, d / kRampM); }
+  // The stretch mover m sweeps while the vehicle could arrive between t_min and t_max from now.
+  bool sweep(const MovingObstacle& m, double t_min, double t_max, Vec3& s0, Vec3& s1) const {
+    const double t0 = std::max(0.0, t_min - config_.early_slack_s - config_.slack_growth * t_min);
+    const double t1 =
+        std::min(config_.prediction_horizon_s, t_max + config_.late_slack_s + config_.slack_growth * t_max);
+    if (t0 > config_.prediction_horizon_s) return false;
+    s0 = m.centerAt(now_ + t0);
+    s1 = m.centerAt(now_ + std::max(t0, t1));
+    return true;
+  }
+  // Body surface to the nearest predicted mover surface at p (infinity: none applies).
+  double moverGap(const Vec3& p, double body_r) const {
+    double gap = std::numeric_limits<double>::infinity();
+    const double t = horizontalNorm(p - origin_) / config_.planning_speed_mps;
+    for (const MovingObstacle& m : movers_) {
+      if (p.z() < m.z_min - body_r || p.z() > m.z_max + body_r) continue;
+      Vec3 s0, s1;
+      if (!sweep(m, t, t, s0, s1)) continue;
+      gap = std::min(gap, distanceToSegment2d(p, s0, s1) - m.radius_m -
+                              extraMargin(horizontalNorm(p - origin_)) - body_r);
+    }
+    return gap;
+  }
+  std::optional<Vec3> closestMoverPoint(const MovingObstacle& m, const Vec3& p) const {
+    Vec3 s0, s1;
+    const double t = horizontalNorm(p - origin_) / config_.planning_speed_mps;
+    if (!sweep(m, t, t, s0, s1)) return std::nullopt;
+    const Vec3 ab = horizontal(s1 - s0);
+    const double len2 = ab.squaredNorm();
+    const double s = len2 > 0.0 ? std::clamp(horizontal(p - s0).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    Vec3 axis = s0 + s * (s1 - s0);
+    axis.z() = std::clamp(p.z(), m.z_min, m.z_max);
+    const Vec3 away = horizontal(p - axis);
+    const double n = away.norm(), radius = m.radius_m + extraMargin(horizontalNorm(p - origin_));
+    return n > radius ? Vec3(axis + away * (radius / n)) : p;  // inside: the point itself
+  }
+  ObstacleQueryPtr base_;
+  std::vector<MovingObstacle> movers_;
+  Vec3 origin_;
+  double now_;
+  MotionConfig config_;
+  double extra_margin_m_;
+};
+}  // namespace
+
+ObstacleQueryPtr predictMovers(ObstacleQueryPtr base, std::vector<MovingObstacle> movers, const Vec3& origin,
+                               double now_s, const MotionConfig& config, double extra_margin_m) {
+  if (!base || movers.empty()) return base;
+  return std::make_shared<PredictedQuery>(std::move(base), std::move(movers), origin, now_s, config,
+                                          extra_margin_m);
+}
+
+// ------------------------------------------------------------------ evasion
+
+}  // namespace mavplan::executive
