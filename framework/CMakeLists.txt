@@ -11,6 +11,7 @@ add_library(mavplan_framework SHARED
   src/path_metrics.cpp
   src/solve.cpp
   src/shapes.cpp
+  src/stats.cpp
   src/ompl_collision.cpp
   src/params.cpp
   src/planning.cpp
@@ -46,16 +47,6 @@ target_link_libraries(mavplan_world_io PRIVATE BZip2::BZip2)
 
 add_executable(mavplan cli/main.cpp cli/cmd_plugins.cpp cli/cmd_bench.cpp cli/cmd_plan.cpp cli/cmd_planners.cpp cli/cmd_generate.cpp
   cli/json_output.cpp)
-# `mavplan bench` (kind: planning); see framework/cli/cmd_bench.hpp.
-target_sources(mavplan PRIVATE cli/cmd_bench_spec.cpp cli/cmd_bench_run.cpp cli/cmd_bench_pool.cpp
-  cli/cmd_bench_output.cpp cli/cmd_bench_summary.cpp cli/cmd_bench_ompl_log.cpp cli/cmd_bench_plot_planning.cpp)
-# The one process pool of every bench kind (cli/cmd_bench_pool.hpp), and kind: planning over it.
-target_sources(mavplan PRIVATE cli/cmd_bench_planning_pool.cpp)
-# SVG plots (box/strip, curves, histogram) for every bench kind: cli/cmd_bench_plots.hpp.
-add_library(mavplan_bench_plots STATIC cli/cmd_bench_plots.cpp)
-target_link_libraries(mavplan_bench_plots PUBLIC mavplan_framework)
-target_include_directories(mavplan_bench_plots PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(mavplan PRIVATE mavplan_bench_plots)
 target_link_libraries(mavplan PRIVATE mavplan_world_io nlohmann_json::nlohmann_json CLI11::CLI11)
 # Installed (and exported as mavplan::framework, mavplan::world_io): see cmake/MavplanInstall.cmake.
 mavplan_install_library(mavplan_framework)
@@ -67,18 +58,7 @@ add_subdirectory(executive)
 target_sources(mavplan PRIVATE cli/cmd_fly.cpp cli/cmd_settings.cpp)
 target_link_libraries(mavplan PRIVATE mavplan_executive)
 mavplan_install_library(mavplan_executive)  # the installed CLI needs it (idempotent)
-# The mapping benchmark (kind: mapping): a library so `mavplan bench` can dispatch to it, and a
-# standalone program. See docs/bench/mapping/README.md.
-add_library(mavplan_bench_mapping STATIC cli/bench_mapping.cpp)
-target_link_libraries(mavplan_bench_mapping PUBLIC mavplan_world_io mavplan_perception)
-target_link_libraries(mavplan_bench_mapping PRIVATE nlohmann_json::nlohmann_json)  # unit records
-target_sources(mavplan PRIVATE cli/cmd_bench_mapping.cpp)  # kind: mapping on the bench pool
-add_executable(mavplan_map_bench bench/map_bench_main.cpp)
-target_link_libraries(mavplan_map_bench PRIVATE mavplan_bench_mapping)
-# `mavplan bench` dispatches `kind: mapping` files to it (framework/cli/cmd_bench.cpp).
-target_link_libraries(mavplan PRIVATE mavplan_bench_mapping)
-target_compile_definitions(mavplan PRIVATE MAVPLAN_HAVE_MAPPING_BENCH)
-# `mavplan bench` kind: mission (flights as child `mavplan fly` processes; cli/cmd_bench_mission.hpp).
-target_sources(mavplan PRIVATE cli/cmd_bench_mission.cpp cli/cmd_bench_mission_output.cpp)
-target_compile_definitions(mavplan PRIVATE MAVPLAN_HAVE_MISSION_BENCH)
-target_compile_definitions(mavplan_map_bench PRIVATE MAVPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The bench library (every kind of `mavplan bench`) and the standalone benchmark programs:
+# framework/bench/README.md.
+add_subdirectory(bench)
+target_link_libraries(mavplan PRIVATE mavplan_bench)

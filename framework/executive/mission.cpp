@@ -128,22 +128,6 @@ MissionSpec loadMission(const std::string& path, std::shared_ptr<const PluginCat
   return m;
 }
 
-Percentiles percentiles(std::vector<double> v) {
-  Percentiles p;
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  p.count = v.size();
-  if (v.empty()) return p;
-  std::sort(v.begin(), v.end());
-  auto rank = [&](double q) {
-    const auto k = static_cast<std::size_t>(std::ceil(q * v.size()));
-    return v[std::min(v.size() - 1, k == 0 ? 0 : k - 1)];
-  };
-  p.p50 = rank(0.5);
-  p.p99 = rank(0.99);
-  p.max = v.back();
-  return p;
-}
-
 MissionResult runMission(const MissionSpec& spec, const MissionOptions& options) {
   // A spec built in code may carry no catalog: then one over the default search path.
   const std::shared_ptr<const PluginCatalog> owned =

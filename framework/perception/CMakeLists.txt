@@ -12,7 +12,3 @@ target_include_directories(mavplan_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
 if(COMMAND mavplan_install_library)
   mavplan_install_library(mavplan_perception)
 endif()
-
-# Stage timings on liboctomap's real scan (see README.md); reads scan.dat through world_io.
-add_executable(mavplan_perception_bench pipeline_bench.cpp)
-target_link_libraries(mavplan_perception_bench PRIVATE mavplan_perception mavplan_world_io)

@@ -1,4 +1,4 @@
-# The simulator: a static library (tests and mavplan_sim_bench link it) and the plugin module.
+# The simulator: a static library (tests and framework/bench/tools/sim_bench.cpp link it) and the plugin module.
 find_package(embree 3 REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -24,5 +24,3 @@ mavplan_add_plugin(mavplan_drone_sim SOURCES src/plugin.cpp LIBRARIES mavplan_si
 # after a mission). Keeping this one library resident is the standard cure.
 target_link_options(mavplan_drone_sim PRIVATE -Wl,-z,nodelete)
 
-add_executable(mavplan_sim_bench bench/sim_bench.cpp)
-target_link_libraries(mavplan_sim_bench PRIVATE mavplan_sim)

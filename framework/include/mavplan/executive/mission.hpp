@@ -25,6 +25,7 @@
 #include <mavplan/perception/pipeline_config.hpp>
 #include <mavplan/plugin_loader.hpp>
 #include <mavplan/simulation_truth.hpp>
+#include <mavplan/stats.hpp>
 
 #include <atomic>
 #include <cstdint>
@@ -65,12 +66,6 @@ struct MissionOptions {
   std::function<void(const Progress&)> progress;
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT) to end the flight early
 };
-
-struct Percentiles {
-  double p50 = 0.0, p99 = 0.0, max = 0.0;
-  std::size_t count = 0;
-};
-Percentiles percentiles(std::vector<double> values);  // nearest-rank; zeros when empty
 
 struct MissionResult {
   std::string name;

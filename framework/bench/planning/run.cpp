@@ -4,7 +4,7 @@
 // planner, warms the process up and records best cost over time (solve()'s on_improvement:
 // the planner's own intermediate-solution callback, so exact improvement times and
 // deterministic content, not OMPL Benchmark's polling thread).
-#include "cmd_bench.hpp"
+#include "planning.hpp"
 
 #include <mavplan/ompl_collision.hpp>
 #include <mavplan/planning.hpp>
@@ -23,7 +23,7 @@
 #include <map>
 #include <sstream>
 
-namespace mavplan::cli::bench {
+namespace mavplan::bench::planning {
 
 namespace {
 
@@ -214,4 +214,4 @@ std::vector<RunRecord> readRecords(const std::string& dir) {
   return out;
 }
 
-}  // namespace mavplan::cli::bench
+}  // namespace mavplan::bench::planning

@@ -6,7 +6,7 @@
 // per-run seeds, memory caps and crash isolation), which Benchmark, running all planners in one
 // process, cannot do; its log is plain text, so the records are rendered in the same grammar.
 // Progress ("best cost REAL", "time REAL") is recorded at each improvement rather than sampled.
-#include "cmd_bench.hpp"
+#include "planning.hpp"
 
 #include <ompl/base/PlannerStatus.h>
 #include <ompl/config.h>
@@ -17,7 +17,7 @@
 #include <map>
 #include <sstream>
 
-namespace mavplan::cli::bench {
+namespace mavplan::bench::planning {
 
 namespace fs = std::filesystem;
 
@@ -140,4 +140,4 @@ std::vector<std::string> writeOmplLogs(const std::string& dir, const Manifest& m
   return written;
 }
 
-}  // namespace mavplan::cli::bench
+}  // namespace mavplan::bench::planning

@@ -1,4 +1,4 @@
-// kind: planning over the shared process pool (cmd_bench_pool.hpp): every run is a child
+// kind: planning over the shared process pool (common/process_pool.hpp): every run is a child
 // `mavplan bench-run` process. A fresh process per run is what makes a run's OMPL seed mean
 // something (OMPL takes its seed once per process) and makes a crash, a memory cap or a hang
 // cost only that run.
@@ -6,8 +6,8 @@
 // Protocol: the child writes runs/<index>.json (via a temporary file and rename, so a record
 // exists completely or not at all) and exits 0, or exits 3 after writing a record whose
 // `failure` says why. Any other end (signal, other status, timeout) is recorded here as failed.
-#include "cmd_bench.hpp"
-#include "cmd_bench_pool.hpp"
+#include "../common/process_pool.hpp"
+#include "planning.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +15,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace mavplan::cli::bench {
+namespace mavplan::bench::planning {
 
 namespace fs = std::filesystem;
 
@@ -97,4 +97,4 @@ std::vector<RunRecord> runPool(const BenchSpec& spec, const std::vector<RunSpec>
   return done;
 }
 
-}  // namespace mavplan::cli::bench
+}  // namespace mavplan::bench::planning

@@ -1,12 +1,12 @@
 // summary.md: one table per experiment, computed only from the run records (the same rows as
 // results.csv), so anyone can recompute every figure from the CSV.
-#include "cmd_bench.hpp"
+#include "planning.hpp"
 
 #include <cmath>
 #include <fstream>
 #include <map>
 
-namespace mavplan::cli::bench {
+namespace mavplan::bench::planning {
 
 namespace {
 
@@ -24,7 +24,7 @@ void writeSummary(const std::string& path, const Manifest& m, const std::vector<
   std::ofstream out(path);
   out << "# " << m.bench_name << "\n\n";
   out << "Command: `" << m.command << "`  \n";
-  out << "Machine: " << m.cpu << " (" << m.host << "); started " << m.started_at << " UTC; wall "
+  out << "Machine: " << m.cpu << " (" << m.host << "); started " << m.started_at << " (UTC); wall "
       << fmt(m.wall_s, 1) << " s.  \n";
   out << "Runs: " << records.size() << " of " << m.total_runs
       << (complete ? "" : " (**incomplete**: interrupted or missing shards)") << "; bench seed " << m.seed
@@ -137,4 +137,4 @@ void writeSummary(const std::string& path, const Manifest& m, const std::vector<
   }
 }
 
-}  // namespace mavplan::cli::bench
+}  // namespace mavplan::bench::planning

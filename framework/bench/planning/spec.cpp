@@ -2,7 +2,9 @@
 //   one experiment at the top level:   name, planners, reference, problems|worlds, runs, ...
 //   several:                           name, seed, <defaults>, experiments: [{name, planners, ...}]
 // Experiment keys given at the top level are defaults for every entry of `experiments`.
-#include "cmd_bench.hpp"
+#include "planning.hpp"
+
+#include "../kind.hpp"
 
 #include <mavplan/config.hpp>
 #include <mavplan/planning.hpp>
@@ -16,7 +18,7 @@
 #include <set>
 #include <sstream>
 
-namespace mavplan::cli::bench {
+namespace mavplan::bench::planning {
 
 namespace fs = std::filesystem;
 
@@ -229,13 +231,6 @@ Experiment readExperiment(const ConfigNode& entry, const ConfigNode& root, const
 
 }  // namespace
 
-std::string benchKind(const std::string& path) {
-  const ConfigNode root = ConfigNode::loadFile(path);
-  if (!root.isMap()) root.fail("a bench file is a map (name, kind, planners, worlds, ...)");
-  if (auto kind = root.optional("kind")) return kind->asChoice({"planning", "mapping", "mission"});
-  return "planning";
-}
-
 BenchSpec loadBenchSpec(const std::string& path, const Overrides& overrides, bool validate_worlds) {
   const ConfigNode root = ConfigNode::loadFile(path);
   std::vector<std::string> top = {"name", "kind", "planners_file", "seed", "experiments"};
@@ -244,7 +239,7 @@ BenchSpec loadBenchSpec(const std::string& path, const Overrides& overrides, boo
   BenchSpec spec;
   spec.file = fs::absolute(path).string();
   spec.name = root.getString("name", fs::path(path).stem().string());
-  spec.kind = benchKind(path);
+  spec.kind = benchFileKind(path);
   if (spec.kind != "planning") root.required("kind").fail("this parser reads kind: planning only");
   spec.planners_file = root.has("planners_file") ? root.resolvePath(root.required("planners_file").asString())
                                                  : PlannerRegistry::defaultFile();
@@ -325,9 +320,8 @@ std::vector<RunSpec> makeRunList(const BenchSpec& spec) {
 std::vector<RunSpec> shardOf(const std::vector<RunSpec>& runs, int shard_index, int shard_count) {
   std::vector<RunSpec> out;
   for (const RunSpec& r : runs)
-    if (static_cast<int>(r.index % static_cast<std::size_t>(shard_count)) == shard_index - 1)
-      out.push_back(r);
+    if (inShard(r.index, shard_index, shard_count)) out.push_back(r);
   return out;
 }
 
-}  // namespace mavplan::cli::bench
+}  // namespace mavplan::bench::planning

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace mavplan::bench {
+namespace mavplan::bench::mapping {
 
 struct MappingUnit {
   std::size_t index = 0;
@@ -76,4 +76,4 @@ void writeMappingOutputs(const std::string& out_dir, const MappingLayout& layout
 // throws ConfigError / std::runtime_error.
 int runMappingBench(const std::string& bench_yaml, const std::string& out_dir, std::ostream& log);
 
-}  // namespace mavplan::bench
+}  // namespace mavplan::bench::mapping

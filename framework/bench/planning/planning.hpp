@@ -1,5 +1,5 @@
 #pragma once
-// `mavplan bench` internals (CLI only, not a public header). Data flow:
+// kind: planning (the bench library's, framework/bench/README.md). Data flow:
 //   bench YAML --loadBenchSpec--> BenchSpec --makeRunList--> RunSpec[] (index, seed)
 //   each RunSpec runs in its own `mavplan bench-run` process --> RunRecord (runs/<index>.json,
 //   gathered into runs.jsonl when the sweep ends)
@@ -7,7 +7,10 @@
 // The per-run JSON records are the single source of truth: interrupting, sharding and
 // `bench merge` all just regenerate the outputs from whatever records exist.
 #include <mavplan/solve.hpp>  // Termination
+#include <mavplan/stats.hpp>
 #include <mavplan/world_loader.hpp>
+
+#include "../common/common.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -16,7 +19,7 @@
 #include <utility>
 #include <vector>
 
-namespace mavplan::cli::bench {
+namespace mavplan::bench::planning {
 
 // How every run of an experiment stops (overrides the registry instance's `termination`),
 // in the bench file's words: first_solution (the first exact solution, or the time cap) or
@@ -57,9 +60,6 @@ struct Overrides {
   int runs = 0;  // 0: the file's
   std::optional<std::uint64_t> seed;
 };
-
-// The bench file's `kind` only (so other kinds can be dispatched before planning parsing).
-std::string benchKind(const std::string& path);
 
 // Parses and validates a planning bench file: every planner id, world file and query is
 // checked here (loading every world), so bad input fails before any run starts.
@@ -120,12 +120,9 @@ struct ExperimentInfo {
   double time_limit_s = 0.0, memory_limit_mb = 0.0;
 };
 
-struct Manifest {
-  std::string bench_name, bench_file, fingerprint, command, host, cpu, started_at;
+struct Manifest : ManifestHeader {  // kind "planning"
   std::uint64_t seed = 1;
   std::size_t total_runs = 0;
-  int shard_index = 1, shard_count = 1;
-  double wall_s = 0.0;
   std::vector<ExperimentInfo> experiments;
 };
 
@@ -157,16 +154,4 @@ struct PoolOptions {
 std::vector<RunRecord> runPool(const BenchSpec& spec, const std::vector<RunSpec>& runs,
                                const PoolOptions& options, bool& interrupted);
 
-// Helpers shared by the writers.
-double quantile(std::vector<double> v, double q);
-std::string fmt(double v, int precision = 3);
-std::string hostName();
-std::string cpuDescription();
-// Shared by every bench kind's sweep and merge.
-void parseShard(const std::string& text, int& index, int& count);  // "I/N"; ConfigError naming it
-std::string readText(const std::string& path);                     // ConfigError when missing
-std::string utcNow();                                              // 2026-12-13T10:35:29Z
-// FNV-1a over the parts, hex: shards must come from the same files (their text, not their names).
-std::string textFingerprint(const std::vector<std::string>& parts);
-
-}  // namespace mavplan::cli::bench
+}  // namespace mavplan::bench::planning

@@ -1,6 +1,6 @@
 #pragma once
-// Small SVG plotting module for benchmark outputs (library mavplan_bench_plots: link it and
-// #include "cmd_bench_plots.hpp"; the mapping bench can use histogram() for insertion times). Deterministic
+// Small SVG plotting module for benchmark outputs (in the bench library: link it and
+// #include "plots.hpp"; the mapping bench can use histogram() for insertion times). Deterministic
 // output: no randomness, no timestamps, so equal data give byte-identical SVG files.
 #include <mavplan/svg.hpp>
 
@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-namespace mavplan::cli::plots {
+namespace mavplan::bench::plots {
 
 struct Series {
   std::string name;
@@ -38,4 +38,4 @@ SvgDocument histogram(const std::string& title, const std::string& x_label, cons
 // The colour of series i (a fixed 10-colour cycle).
 std::string color(std::size_t i);
 
-}  // namespace mavplan::cli::plots
+}  // namespace mavplan::bench::plots

@@ -1,9 +1,11 @@
-// kind: mission outputs from the flight rows (cmd_bench_mission_records.hpp): results.csv,
+// kind: mission outputs from the flight rows (mission/records.hpp): results.csv,
 // summary.md, plots/, and the rows' and manifest's JSON. Deterministic: equal rows and manifest
 // give identical files, which is what makes `bench merge` of shards match an unsharded sweep.
-#include "cmd_bench.hpp"
-#include "cmd_bench_mission_records.hpp"
-#include "cmd_bench_plots.hpp"
+#include "../common/common.hpp"
+#include "records.hpp"
+
+#include <mavplan/stats.hpp>
+#include "../common/plots.hpp"
 
 #include <mavplan/errors.hpp>
 
@@ -16,7 +18,7 @@
 #include <map>
 #include <sstream>
 
-namespace mavplan::cli::mission_bench {
+namespace mavplan::bench::mission {
 
 namespace fs = std::filesystem;
 
@@ -127,8 +129,8 @@ void writeSummary(const std::string& path, const MissionManifest& b, const std::
     const FlightRow& f = *g.front();
     out << "| " << f.mission << " | " << f.planner << " | " << f.map << " | " << g.size() << " | " << ok
         << "/" << g.size() << " (" << bench::fmt(100.0 * ok / g.size(), 0) << " %) | " << collisions << " | "
-        << bench::fmt(rm, 1) << " | " << bench::fmt(bench::quantile(lat50, 0.5), 1) << " / "
-        << bench::fmt(maxOf(lat99), 1) << " | " << bench::fmt(bench::quantile(pt50, 0.5), 1) << " / "
+        << bench::fmt(rm, 1) << " | " << bench::fmt(mavplan::quantile(lat50, 0.5), 1) << " / "
+        << bench::fmt(maxOf(lat99), 1) << " | " << bench::fmt(mavplan::quantile(pt50, 0.5), 1) << " / "
         << bench::fmt(maxOf(pt99), 1) << " | " << bench::fmt(fm, 1) << " | " << bench::fmt(cm, 3) << " ± "
         << bench::fmt(cs, 3) << " |\n";
   }
@@ -234,19 +236,11 @@ FlightRow rowFromJson(const std::string& text, const std::string& where) {
 }
 
 std::string manifestToJson(const MissionManifest& m) {
-  const nlohmann::json j = {{"kind", "mission"},
-                            {"bench_name", m.bench_name},
-                            {"bench_file", m.bench_file},
-                            {"fingerprint", m.fingerprint},
-                            {"command", m.command},
-                            {"host", m.host},
-                            {"cpu", m.cpu},
-                            {"started_at", m.started_at},
-                            {"total_flights", m.total_flights},
-                            {"planned", m.planned},
-                            {"shard", {m.shard_index, m.shard_count}},
-                            {"compares", m.compares},
-                            {"wall_s", m.wall_s}};
+  nlohmann::json j;
+  writeManifestHeader(j, m);
+  j["total_flights"] = m.total_flights;
+  j["planned"] = m.planned;
+  j["compares"] = m.compares;
   return j.dump(2);
 }
 
@@ -255,19 +249,10 @@ MissionManifest manifestFromJson(const std::string& text, const std::string& whe
     const nlohmann::json j = nlohmann::json::parse(text);
     if (j.value("kind", std::string()) != "mission") throw Error(where + ": not a kind: mission manifest");
     MissionManifest m;
-    m.bench_name = j.at("bench_name");
-    m.bench_file = j.at("bench_file");
-    m.fingerprint = j.at("fingerprint");
-    m.command = j.at("command");
-    m.host = j.at("host");
-    m.cpu = j.at("cpu");
-    m.started_at = j.at("started_at");
+    static_cast<ManifestHeader&>(m) = readManifestHeader(j);
     m.total_flights = j.at("total_flights");
     m.planned = j.at("planned");
-    m.shard_index = j.at("shard").at(0);
-    m.shard_count = j.at("shard").at(1);
     m.compares = j.at("compares");
-    m.wall_s = j.at("wall_s");
     return m;
   } catch (const nlohmann::json::exception& e) {
     throw Error(where + ": not a mission bench manifest: " + e.what());
@@ -282,4 +267,4 @@ void writeMissionOutputs(const std::string& dir, const MissionManifest& m, const
   writePlots(dir + "/plots", m, rows);
 }
 
-}  // namespace mavplan::cli::mission_bench
+}  // namespace mavplan::bench::mission

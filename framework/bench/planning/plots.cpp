@@ -1,13 +1,13 @@
 // The planning bench's plots (time and length per planner, cost over time), on the plotting
-// module in cmd_bench_plots.hpp.
-#include "cmd_bench.hpp"
-#include "cmd_bench_plots.hpp"
+// module in common/plots.hpp.
+#include "../common/plots.hpp"
+#include "planning.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
-namespace mavplan::cli::bench {
+namespace mavplan::bench::planning {
 
 namespace {
 
@@ -82,4 +82,4 @@ std::vector<std::string> writePlots(const std::string& dir, const Manifest& m,
   return written;
 }
 
-}  // namespace mavplan::cli::bench
+}  // namespace mavplan::bench::planning

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace mavplan::cli::bench {
+namespace mavplan::bench {
 
 struct ProcessTask {
   std::vector<std::string> argv;  // argv[0]: the executable
@@ -63,4 +63,4 @@ std::string lastLogLine(const std::string& path);
 // This executable (/proc/self/exe), to launch children of the same build.
 std::string selfExe();
 
-}  // namespace mavplan::cli::bench
+}  // namespace mavplan::bench

@@ -1,12 +1,12 @@
 // The generic SVG plotting module (boxStripPlot, curvePlot, histogram): no dependency on the
-// bench's data types, so the mapping bench links it too (library mavplan_bench_plots).
-#include "cmd_bench_plots.hpp"
+// bench's data types, so the mapping bench links it too (in the bench library).
+#include "plots.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-namespace mavplan::cli::plots {
+namespace mavplan::bench::plots {
 
 namespace {
 
@@ -246,4 +246,4 @@ SvgDocument histogram(const std::string& title, const std::string& x_label, cons
   return svg;
 }
 
-}  // namespace mavplan::cli::plots
+}  // namespace mavplan::bench::plots

@@ -8,6 +8,7 @@
 #include <mavplan/config.hpp>
 #include <mavplan/map_file.hpp>
 #include <mavplan/perception/cloud_pipeline.hpp>
+#include <mavplan/stats.hpp>
 
 #include <time.h>
 #include <Eigen/Geometry>
@@ -19,16 +20,10 @@
 #include <string>
 #include <vector>
 
-using namespace mavplan;
+using namespace mavplan;  // quantile: mavplan/stats.hpp
 using namespace mavplan::perception;
 
 namespace {
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
-}
 
 // This thread's CPU time: unlike wall time, not inflated when other processes share the cores.
 double threadCpuMs() {

@@ -1,11 +1,11 @@
 #pragma once
 // `mavplan bench` kind: mapping over the shared process pool: each unit of work (run x scan
-// source, see bench_mapping.hpp) is a child `mavplan bench-run` process writing
+// source, see mapping/mapping.hpp) is a child `mavplan bench-run` process writing
 // runs/<index>.json; manifest.json holds the layout, so `bench merge` needs no bench file.
 #include <string>
 #include <vector>
 
-namespace mavplan::cli {
+namespace mavplan::bench::mapping {
 
 struct MappingSweepOptions {
   int jobs = 1;       // units in parallel: timing runs want 1 (units compete for cores and caches)
@@ -25,4 +25,4 @@ int runMappingChild(const std::string& bench_file, std::size_t index, const std:
 // `mavplan bench merge` of kind: mapping directories.
 int runMappingMerge(const std::vector<std::string>& dirs, const std::string& out, const std::string& command);
 
-}  // namespace mavplan::cli
+}  // namespace mavplan::bench::mapping

@@ -1,7 +1,7 @@
-// The process pool shared by every `mavplan bench` kind (protocol: cmd_bench_pool.hpp).
-#include "cmd_bench_pool.hpp"
+// The process pool shared by every `mavplan bench` kind (protocol: common/process_pool.hpp).
+#include "process_pool.hpp"
 
-#include "cmd_bench.hpp"  // fmt
+#include "common.hpp"  // fmt
 
 #include <mavplan/errors.hpp>
 
@@ -21,7 +21,7 @@
 #include <iostream>
 #include <thread>
 
-namespace mavplan::cli::bench {
+namespace mavplan::bench {
 
 namespace fs = std::filesystem;
 using SteadyClock = std::chrono::steady_clock;
@@ -193,4 +193,4 @@ bool runProcessPool(const std::vector<ProcessTask>& tasks, const ProcessPoolHook
   return interrupted;
 }
 
-}  // namespace mavplan::cli::bench
+}  // namespace mavplan::bench

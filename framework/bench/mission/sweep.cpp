@@ -1,13 +1,13 @@
 // `mavplan bench` kind: mission. Every flight is a child `mavplan fly` process on the shared
-// process pool (cmd_bench_pool.hpp) writing runs/<index>/summary.json: OMPL takes its seed once
+// process pool (common/process_pool.hpp) writing runs/<index>/summary.json: OMPL takes its seed once
 // per process, so a child per flight is what makes `--seed` reproduce a flight, and a crash or
 // hang costs only that flight. Each finished flight's row is kept as runs/<index>/row.json
-// (cmd_bench_mission_records.hpp): the outputs, shards and `bench merge` are all made from those.
-#include "cmd_bench_mission.hpp"
+// (mission/records.hpp): the outputs, shards and `bench merge` are all made from those.
+#include "sweep.hpp"
 
-#include "cmd_bench.hpp"
-#include "cmd_bench_mission_records.hpp"
-#include "cmd_bench_pool.hpp"
+#include "../common/common.hpp"
+#include "../common/process_pool.hpp"
+#include "records.hpp"
 
 #include <mavplan/config.hpp>
 #include <mavplan/errors.hpp>
@@ -31,11 +31,9 @@
 #include <optional>
 #include <sstream>
 
-namespace mavplan::cli {
+namespace mavplan::bench::mission {
 
 namespace fs = std::filesystem;
-using mission_bench::FlightRow;
-using mission_bench::MissionManifest;
 
 namespace {
 
@@ -225,7 +223,7 @@ std::vector<FlightRow> flyAll(const MissionBench& b, const std::vector<Flight>& 
   };
   hooks.finished = [&](std::size_t i, const bench::ProcessEnd& end, std::string& note) {
     FlightRow row = collect(b, flights[i], dirOf(i), end, tasks[i]);
-    std::ofstream(dirOf(i) + "/row.json") << mission_bench::rowToJson(row) << "\n";
+    std::ofstream(dirOf(i) + "/row.json") << rowToJson(row) << "\n";
     note = row.mission + " " + row.planner + " seed " + std::to_string(row.seed) + ": " +
            (row.success() ? "ok" : row.failure);
     const bool ok = row.success();
@@ -261,24 +259,19 @@ int runMissionBench(const std::string& bench_file, const std::string& out_dir, c
   if (!options.shard.empty()) bench::parseShard(options.shard, shard_index, shard_count);
   std::vector<Flight> flights;
   for (const Flight& f : all)
-    if (static_cast<int>(f.index % shard_count) == shard_index - 1) flights.push_back(f);
+    if (inShard(f.index, shard_index, shard_count)) flights.push_back(f);
   const std::string out = out_dir.empty() ? "runs/" + b.name : out_dir;
   fs::create_directories(out);
   fs::remove_all(out + "/runs");  // flights of an earlier sweep must not mix with these
   MissionManifest m;
-  m.bench_name = b.name;
-  m.bench_file = b.file;
-  m.fingerprint = fingerprintOf(b);
-  m.command = command;
-  m.host = bench::hostName();
-  m.cpu = bench::cpuDescription();
-  m.started_at = bench::utcNow();
+  static_cast<ManifestHeader&>(m) =
+      ManifestHeader::startingNow("mission", b.name, b.file, fingerprintOf(b), command);
   m.total_flights = all.size();
   m.planned = flights.size();
   m.shard_index = shard_index;
   m.shard_count = shard_count;
   m.compares = b.planners.size() > 1 || b.maps.size() > 1;
-  std::ofstream(out + "/manifest.json") << mission_bench::manifestToJson(m) << "\n";
+  std::ofstream(out + "/manifest.json") << manifestToJson(m) << "\n";
   std::cout << command << "\n";
   const int jobs = std::max(1, options.jobs);
   std::cerr << "mavplan bench: " << flights.size() << " flights"
@@ -292,8 +285,8 @@ int runMissionBench(const std::string& bench_file, const std::string& out_dir, c
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<FlightRow> rows = flyAll(b, flights, out, jobs, interrupted);
   m.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::ofstream(out + "/manifest.json") << mission_bench::manifestToJson(m) << "\n";
-  mission_bench::writeMissionOutputs(out, m, rows, interrupted);
+  std::ofstream(out + "/manifest.json") << manifestToJson(m) << "\n";
+  writeMissionOutputs(out, m, rows, interrupted);
   std::size_t ok = 0;
   for (const FlightRow& r : rows) ok += r.success();
   std::cout << "wrote " << out << "/{summary.md,results.csv,plots/,runs/} (" << rows.size() << " flights, "
@@ -308,7 +301,7 @@ int runMissionMerge(const std::vector<std::string>& dirs, const std::string& out
   double wall = 0.0;
   for (const std::string& dir : dirs) {
     const std::string mpath = dir + "/manifest.json";
-    const MissionManifest m = mission_bench::manifestFromJson(bench::readText(mpath), mpath);
+    const MissionManifest m = manifestFromJson(bench::readText(mpath), mpath);
     if (!merged)
       merged = m;
     else if (m.fingerprint != merged->fingerprint || m.total_flights != merged->total_flights)
@@ -321,7 +314,7 @@ int runMissionMerge(const std::vector<std::string>& dirs, const std::string& out
     for (const auto& entry : fs::directory_iterator(dir + "/runs")) {
       const std::string rpath = entry.path().string() + "/row.json";
       if (!fs::exists(rpath)) continue;  // cut short by Ctrl-C or a hard kill: not a finished flight
-      FlightRow r = mission_bench::rowFromJson(bench::readText(rpath), rpath);
+      FlightRow r = rowFromJson(bench::readText(rpath), rpath);
       const auto it = rows.find(r.index);
       if (it != rows.end()) {
         const FlightRow& o = it->second.first;
@@ -348,12 +341,12 @@ int runMissionMerge(const std::vector<std::string>& dirs, const std::string& out
     }
     list.push_back(entry.first);
   }
-  std::ofstream(out + "/manifest.json") << mission_bench::manifestToJson(*merged) << "\n";
+  std::ofstream(out + "/manifest.json") << manifestToJson(*merged) << "\n";
   const bool complete = list.size() == merged->total_flights;
-  mission_bench::writeMissionOutputs(out, *merged, list, false);
+  writeMissionOutputs(out, *merged, list, false);
   std::cout << "merged " << list.size() << " of " << merged->total_flights << " flights from " << dirs.size()
             << " directories into " << out << (complete ? "" : " (incomplete)") << "\n";
   return complete ? 0 : 1;
 }
 
-}  // namespace mavplan::cli
+}  // namespace mavplan::bench::mission

@@ -1,5 +1,5 @@
 // The manifest (what the outputs need besides the runs), results.csv, and writeOutputs().
-#include "cmd_bench.hpp"
+#include "planning.hpp"
 
 #include <mavplan/errors.hpp>
 #include <mavplan/planning.hpp>
@@ -19,93 +19,15 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace mavplan::cli::bench {
+namespace mavplan::bench::planning {
 
 namespace fs = std::filesystem;
 
-double quantile(std::vector<double> v, double q) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
-
-std::string fmt(double v, int precision) {
-  if (std::isnan(v)) return "–";
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(precision) << v;
-  return out.str();
-}
-
-std::string hostName() {
-  char name[256] = {};
-  return gethostname(name, sizeof(name) - 1) == 0 && name[0] ? std::string(name) : std::string("UNKNOWN");
-}
-
-std::string cpuDescription() {
-  std::ifstream cpu("/proc/cpuinfo");
-  std::string line, model = "unknown CPU";
-  while (std::getline(cpu, line))
-    if (line.rfind("model name", 0) == 0) {
-      model = line.substr(line.find(':') + 2);
-      break;
-    }
-  return model + ", " + std::to_string(sysconf(_SC_NPROCESSORS_ONLN)) + " cores";
-}
-
-void parseShard(const std::string& text, int& index, int& count) {
-  const auto slash = text.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no slash");
-    std::size_t a = 0, b = 0;
-    index = std::stoi(text.substr(0, slash), &a);
-    count = std::stoi(text.substr(slash + 1), &b);
-    if (a != slash || b != text.size() - slash - 1) throw std::invalid_argument("trailing text");
-  } catch (const std::exception&) {
-    throw ConfigError("--shard '" + text + "': expected I/N, e.g. 1/4");
-  }
-  if (count < 1 || index < 1 || index > count) throw ConfigError("--shard '" + text + "': need 1 <= I <= N");
-}
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": file not found");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string utcNow() {
-  const std::time_t now = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return buf;
-}
-
-std::string textFingerprint(const std::vector<std::string>& parts) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const std::string& part : parts)
-    for (unsigned char c : part) h = (h ^ c) * 1099511628211ull;
-  std::ostringstream s;
-  s << std::hex << h;
-  return s.str();
-}
-
 Manifest makeManifest(const BenchSpec& spec) {
   Manifest m;
-  m.bench_name = spec.name;
-  m.bench_file = spec.file;
-  m.fingerprint = spec.fingerprint;
+  static_cast<ManifestHeader&>(m) =
+      ManifestHeader::startingNow("planning", spec.name, spec.file, spec.fingerprint, "");
   m.seed = spec.seed;
-  m.host = hostName();
-  m.cpu = cpuDescription();
-  const std::time_t now = std::time(nullptr);
-  char buf[64];
-  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
-  m.started_at = buf;
   const PlannerRegistry registry = PlannerRegistry::fromFile(spec.planners_file);
   for (const Experiment& e : spec.experiments) {
     ExperimentInfo x;
@@ -137,17 +59,9 @@ Manifest makeManifest(const BenchSpec& spec) {
 
 std::string manifestToJson(const Manifest& m) {
   nlohmann::json j;
-  j["bench_name"] = m.bench_name;
-  j["bench_file"] = m.bench_file;
-  j["fingerprint"] = m.fingerprint;
-  j["command"] = m.command;
-  j["host"] = m.host;
-  j["cpu"] = m.cpu;
-  j["started_at"] = m.started_at;
+  writeManifestHeader(j, m);
   j["seed"] = m.seed;
   j["total_runs"] = m.total_runs;
-  j["shard"] = {m.shard_index, m.shard_count};
-  j["wall_s"] = m.wall_s;
   for (const auto& e : m.experiments)
     j["experiments"].push_back({{"name", e.name},
                                 {"planners", e.planners},
@@ -167,18 +81,9 @@ Manifest manifestFromJson(const std::string& text, const std::string& where) {
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
     Manifest m;
-    m.bench_name = j.at("bench_name");
-    m.bench_file = j.at("bench_file");
-    m.fingerprint = j.at("fingerprint");
-    m.command = j.at("command");
-    m.host = j.at("host");
-    m.cpu = j.at("cpu");
-    m.started_at = j.at("started_at");
+    static_cast<ManifestHeader&>(m) = readManifestHeader(j);
     m.seed = j.at("seed");
     m.total_runs = j.at("total_runs");
-    m.shard_index = j.at("shard").at(0);
-    m.shard_count = j.at("shard").at(1);
-    m.wall_s = j.at("wall_s");
     for (const auto& e : j.at("experiments")) {
       ExperimentInfo x;
       x.name = e.at("name");
@@ -245,4 +150,4 @@ void writeOutputs(const std::string& dir, const Manifest& manifest, const std::v
   writeSummary(dir + "/summary.md", manifest, records, complete);
 }
 
-}  // namespace mavplan::cli::bench
+}  // namespace mavplan::bench::planning

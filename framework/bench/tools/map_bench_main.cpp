@@ -1,7 +1,7 @@
 // mavplan_map_bench: the mapping benchmark as a standalone program.
 //   mavplan_map_bench [config/bench/mapping.yaml] [out_dir]
-// See framework/cli/bench_mapping.hpp and docs/bench/mapping/README.md.
-#include "../cli/bench_mapping.hpp"
+// See framework/bench/mapping/mapping.hpp and docs/bench/mapping/README.md.
+#include "../mapping/mapping.hpp"
 
 #include <mavplan/errors.hpp>
 
@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
       argc > 1 ? argv[1] : std::string(MAVPLAN_SOURCE_DIR) + "/config/bench/mapping.yaml";
   const std::string out = argc > 2 ? argv[2] : "bench_out/mapping";
   try {
-    return mavplan::bench::runMappingBench(yaml, out, std::cout);
+    return mavplan::bench::mapping::runMappingBench(yaml, out, std::cout);
   } catch (const std::exception& e) {
     std::cerr << "mavplan_map_bench: " << e.what() << '\n';
     return 1;

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace mavplan::cli {
+namespace mavplan::bench::mission {
 
 struct MissionBenchOptions {
   int jobs = 1;       // flights in parallel (timing-sensitive: at most the number of cores)
@@ -24,4 +24,4 @@ int runMissionBench(const std::string& bench_file, const std::string& out_dir, c
 // bench file and missions). Returns 0, or 1 when flights of the full list are missing.
 int runMissionMerge(const std::vector<std::string>& dirs, const std::string& out, const std::string& command);
 
-}  // namespace mavplan::cli
+}  // namespace mavplan::bench::mission

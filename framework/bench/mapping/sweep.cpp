@@ -1,10 +1,10 @@
-// `mavplan bench` kind: mapping: the units of bench_mapping.hpp on the shared process pool
-// (cmd_bench_pool.hpp), sharding, and `bench merge` of mapping directories.
-#include "cmd_bench_mapping.hpp"
+// `mavplan bench` kind: mapping: the units of mapping/mapping.hpp on the shared process pool
+// (common/process_pool.hpp), sharding, and `bench merge` of mapping directories.
+#include "sweep.hpp"
 
-#include "bench_mapping.hpp"
-#include "cmd_bench.hpp"
-#include "cmd_bench_pool.hpp"
+#include "../common/common.hpp"
+#include "../common/process_pool.hpp"
+#include "mapping.hpp"
 
 #include <mavplan/config.hpp>
 #include <mavplan/errors.hpp>
@@ -23,44 +23,33 @@
 #include <optional>
 #include <sstream>
 
-namespace mavplan::cli {
+namespace mavplan::bench::mapping {
 
 namespace fs = std::filesystem;
-namespace mb = ::mavplan::bench;  // the mapping runner (bench_mapping.hpp)
+namespace mb = ::mavplan::bench::mapping;  // the mapping runner (mapping.hpp)
 using mb::MappingLayout;
 using mb::MappingUnit;
 using mb::MappingUnitRecord;
 
 namespace {
 
-struct MappingManifest {
-  std::string bench_name, bench_file, fingerprint, command, host, cpu, started_at;
+struct MappingManifest : ManifestHeader {  // kind "mapping"
   std::size_t total_units = 0, planned = 0;
-  int shard_index = 1, shard_count = 1;
-  double wall_s = 0.0;
   MappingLayout layout;
 };
 
 std::string fingerprintOf(const std::string& file) { return bench::textFingerprint({bench::readText(file)}); }
 
 std::string toJson(const MappingManifest& m) {
-  const nlohmann::json j = {{"kind", "mapping"},
-                            {"bench_name", m.bench_name},
-                            {"bench_file", m.bench_file},
-                            {"fingerprint", m.fingerprint},
-                            {"command", m.command},
-                            {"host", m.host},
-                            {"cpu", m.cpu},
-                            {"started_at", m.started_at},
-                            {"total_units", m.total_units},
-                            {"planned", m.planned},
-                            {"shard", {m.shard_index, m.shard_count}},
-                            {"wall_s", m.wall_s},
-                            {"backends", m.layout.backends},
-                            {"sources", m.layout.sources},
-                            {"runs", m.layout.runs},
-                            {"description", m.layout.description},
-                            {"timeout_s", m.layout.timeout_s}};
+  nlohmann::json j;
+  writeManifestHeader(j, m);
+  j["total_units"] = m.total_units;
+  j["planned"] = m.planned;
+  j["backends"] = m.layout.backends;
+  j["sources"] = m.layout.sources;
+  j["runs"] = m.layout.runs;
+  j["description"] = m.layout.description;
+  j["timeout_s"] = m.layout.timeout_s;
   return j.dump(2);
 }
 
@@ -70,18 +59,9 @@ MappingManifest manifestFrom(const std::string& path) {
     if (j.value("kind", std::string()) != "mapping")
       throw ConfigError(path + ": not a kind: mapping manifest");
     MappingManifest m;
-    m.bench_name = j.at("bench_name");
-    m.bench_file = j.at("bench_file");
-    m.fingerprint = j.at("fingerprint");
-    m.command = j.at("command");
-    m.host = j.at("host");
-    m.cpu = j.at("cpu");
-    m.started_at = j.at("started_at");
+    static_cast<ManifestHeader&>(m) = readManifestHeader(j);
     m.total_units = j.at("total_units");
     m.planned = j.at("planned");
-    m.shard_index = j.at("shard").at(0);
-    m.shard_count = j.at("shard").at(1);
-    m.wall_s = j.at("wall_s");
     m.layout.backends = j.at("backends").get<std::vector<std::string>>();
     m.layout.sources = j.at("sources").get<std::vector<std::string>>();
     m.layout.runs = j.at("runs");
@@ -151,20 +131,16 @@ int runMappingSweep(const std::string& bench_file, const std::string& out_dir, c
   if (!options.shard.empty()) bench::parseShard(options.shard, shard_index, shard_count);
   std::vector<MappingUnit> units;
   for (const MappingUnit& u : all)
-    if (static_cast<int>(u.index % shard_count) == shard_index - 1) units.push_back(u);
+    if (inShard(u.index, shard_index, shard_count)) units.push_back(u);
 
   const std::string out = out_dir.empty() ? "runs/" + fs::path(bench_file).stem().string() : out_dir;
   fs::create_directories(out);
   fs::remove_all(out + "/runs");  // units of an earlier sweep must not mix with these
   fs::create_directories(out + "/runs");
   MappingManifest m;
-  m.bench_name = fs::path(bench_file).stem().string();
-  m.bench_file = fs::absolute(bench_file).string();
-  m.fingerprint = fingerprintOf(bench_file);
-  m.command = command;
-  m.host = bench::hostName();
-  m.cpu = bench::cpuDescription();
-  m.started_at = bench::utcNow();
+  static_cast<ManifestHeader&>(m) =
+      ManifestHeader::startingNow("mapping", fs::path(bench_file).stem().string(),
+                                  fs::absolute(bench_file).string(), fingerprintOf(bench_file), command);
   m.total_units = all.size();
   m.planned = units.size();
   m.shard_index = shard_index;
@@ -284,4 +260,4 @@ int runMappingMerge(const std::vector<std::string>& dirs, const std::string& out
   return complete ? 0 : 1;
 }
 
-}  // namespace mavplan::cli
+}  // namespace mavplan::bench::mapping

@@ -3,12 +3,14 @@
 // beside the flight's own `mavplan fly` outputs, and a manifest.json with what the outputs need
 // besides the rows. As for kind: planning, the rows are the single source of truth: a sweep,
 // a shard and `mavplan bench merge` all write results.csv, summary.md and plots/ from them.
+#include "../common/common.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-namespace mavplan::cli::mission_bench {
+namespace mavplan::bench::mission {
 
 struct FlightRow {
   std::size_t index = 0;  // position in the full flight list (mission, seed, planner, map)
@@ -26,13 +28,10 @@ struct FlightRow {
   bool success() const { return reached_goal && collisions == 0 && exit_status == 0; }
 };
 
-struct MissionManifest {
-  std::string bench_name, bench_file, fingerprint, command, host, cpu, started_at;
-  std::size_t total_flights = 0;  // the full list, every shard
-  std::size_t planned = 0;        // this directory's flights (its shard's; = total when unsharded)
-  int shard_index = 1, shard_count = 1;
-  bool compares = false;  // the bench lists several planners or maps: plots group by them
-  double wall_s = 0.0;
+struct MissionManifest : ManifestHeader {  // kind "mission"
+  std::size_t total_flights = 0;           // the full list, every shard
+  std::size_t planned = 0;                 // this directory's flights (its shard's; = total when unsharded)
+  bool compares = false;                   // the bench lists several planners or maps: plots group by them
 };
 
 std::string rowToJson(const FlightRow& row);  // one line; NaN as null
@@ -44,4 +43,4 @@ MissionManifest manifestFromJson(const std::string& text, const std::string& whe
 void writeMissionOutputs(const std::string& dir, const MissionManifest& m, const std::vector<FlightRow>& rows,
                          bool interrupted);
 
-}  // namespace mavplan::cli::mission_bench
+}  // namespace mavplan::bench::mission

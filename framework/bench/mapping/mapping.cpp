@@ -1,4 +1,4 @@
-#include "bench_mapping.hpp"
+#include "mapping.hpp"
 
 #include <mavplan/config.hpp>
 #include <mavplan/errors.hpp>
@@ -21,7 +21,7 @@
 #include <random>
 #include <sstream>
 
-namespace mavplan::bench {
+namespace mavplan::bench::mapping {
 
 namespace {
 
@@ -662,4 +662,4 @@ int runMappingBench(const std::string& bench_yaml, const std::string& out_dir, s
   return 0;
 }
 
-}  // namespace mavplan::bench
+}  // namespace mavplan::bench::mapping
