@@ -2,6 +2,8 @@
 #include <mavplan/executive/mission.hpp>
 #include <mavplan/svg.hpp>
 
+#include <mavplan/json_number.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -14,8 +16,6 @@
 namespace mavplan::executive {
 
 namespace {
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::ofstream openOut(const std::string& path) {
   std::ofstream f(path);
@@ -42,35 +42,36 @@ std::string summaryJson(const MissionResult& r) {
   j["speed"] = r.speed;
   j["reached_goal"] = r.reached_goal;
   j["collisions"] = r.collisions;
-  j["min_clearance_m"] = number(r.min_clearance_m);
-  j["flight_time_s"] = number(r.flight_time_s);
-  j["distance_m"] = number(r.distance_m);
+  j["min_clearance_m"] = jsonNumber(r.min_clearance_m);
+  j["flight_time_s"] = jsonNumber(r.flight_time_s);
+  j["distance_m"] = jsonNumber(r.distance_m);
   j["replans"] = r.replans;
   j["replan_failures"] = r.replan_failures;
-  j["replan_latency_ms"] = {{"p50", number(r.replan_latency_ms.p50)},
-                            {"p99", number(r.replan_latency_ms.p99)},
-                            {"max", number(r.replan_latency_ms.max)},
+  j["replan_latency_ms"] = {{"p50", jsonNumber(r.replan_latency_ms.p50)},
+                            {"p99", jsonNumber(r.replan_latency_ms.p99)},
+                            {"max", jsonNumber(r.replan_latency_ms.max)},
                             {"count", r.replan_latency_ms.count}};
-  j["request_latency_ms"] = {{"p50", number(r.request_latency_ms.p50)},
-                             {"p99", number(r.request_latency_ms.p99)},
-                             {"max", number(r.request_latency_ms.max)},
+  j["request_latency_ms"] = {{"p50", jsonNumber(r.request_latency_ms.p50)},
+                             {"p99", jsonNumber(r.request_latency_ms.p99)},
+                             {"max", jsonNumber(r.request_latency_ms.max)},
                              {"count", r.request_latency_ms.count}};
-  j["planner_time_ms"] = {{"p50", number(r.planner_time_ms.p50)},
-                          {"p99", number(r.planner_time_ms.p99)},
-                          {"max", number(r.planner_time_ms.max)},
+  j["planner_time_ms"] = {{"p50", jsonNumber(r.planner_time_ms.p50)},
+                          {"p99", jsonNumber(r.planner_time_ms.p99)},
+                          {"max", jsonNumber(r.planner_time_ms.max)},
                           {"count", r.planner_time_ms.count}};
   j["contacts"] = nlohmann::json::array();
   for (const GroundTruth::Contact& c : r.contacts)
     j["contacts"].push_back(
-        {{"t_s", number(c.t_s)},
+        {{"t_s", jsonNumber(c.t_s)},
          {"obstacle", c.obstacle},
-         {"position_m", {number(c.position.x()), number(c.position.y()), number(c.position.z())}}});
-  j["path_cost"] = number(r.path_cost);
-  j["command_rate_hz"] = number(r.command_rate_hz);
+         {"position_m",
+          {jsonNumber(c.position.x()), jsonNumber(c.position.y()), jsonNumber(c.position.z())}}});
+  j["path_cost"] = jsonNumber(r.path_cost);
+  j["command_rate_hz"] = jsonNumber(r.command_rate_hz);
   j["clouds"] = r.run.clouds;
   j["final_state"] = r.final_state;
   j["reason"] = r.reason;
-  j["target_length_m"] = number(pathLength(r.run.target));
+  j["target_length_m"] = jsonNumber(pathLength(r.run.target));
   return j.dump(2) + "\n";
 }
 

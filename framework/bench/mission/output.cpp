@@ -9,6 +9,8 @@
 
 #include <mavplan/errors.hpp>
 
+#include <mavplan/json_number.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -175,11 +177,7 @@ void writePlots(const std::string& dir, const MissionManifest& b, const std::vec
       .save(dir + "/path_cost.svg");
 }
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-double number(const nlohmann::json& j, const char* key) {
-  const auto& v = j.at(key);
-  return v.is_null() ? NAN : v.get<double>();
-}
+double numberAt(const nlohmann::json& j, const char* key) { return numberFromJson(j.at(key)); }
 
 }  // namespace
 
@@ -191,16 +189,16 @@ std::string rowToJson(const FlightRow& r) {
                             {"map", r.map},
                             {"reached_goal", r.reached_goal},
                             {"collisions", r.collisions},
-                            {"min_clearance_m", number(r.min_clearance_m)},
-                            {"flight_time_s", number(r.flight_time_s)},
-                            {"distance_m", number(r.distance_m)},
+                            {"min_clearance_m", jsonNumber(r.min_clearance_m)},
+                            {"flight_time_s", jsonNumber(r.flight_time_s)},
+                            {"distance_m", jsonNumber(r.distance_m)},
                             {"replans", r.replans},
-                            {"replan_latency_p50_ms", number(r.latency_p50)},
-                            {"replan_latency_p99_ms", number(r.latency_p99)},
-                            {"replan_latency_max_ms", number(r.latency_max)},
-                            {"planner_time_p50_ms", number(r.planner_p50)},
-                            {"planner_time_p99_ms", number(r.planner_p99)},
-                            {"path_cost", number(r.path_cost)},
+                            {"replan_latency_p50_ms", jsonNumber(r.latency_p50)},
+                            {"replan_latency_p99_ms", jsonNumber(r.latency_p99)},
+                            {"replan_latency_max_ms", jsonNumber(r.latency_max)},
+                            {"planner_time_p50_ms", jsonNumber(r.planner_p50)},
+                            {"planner_time_p99_ms", jsonNumber(r.planner_p99)},
+                            {"path_cost", jsonNumber(r.path_cost)},
                             {"exit_status", r.exit_status},
                             {"failure", r.failure}};
   return j.dump();
@@ -217,16 +215,16 @@ FlightRow rowFromJson(const std::string& text, const std::string& where) {
     r.map = j.at("map");
     r.reached_goal = j.at("reached_goal");
     r.collisions = j.at("collisions");
-    r.min_clearance_m = number(j, "min_clearance_m");
-    r.flight_time_s = number(j, "flight_time_s");
-    r.distance_m = number(j, "distance_m");
+    r.min_clearance_m = numberAt(j, "min_clearance_m");
+    r.flight_time_s = numberAt(j, "flight_time_s");
+    r.distance_m = numberAt(j, "distance_m");
     r.replans = j.at("replans");
-    r.latency_p50 = number(j, "replan_latency_p50_ms");
-    r.latency_p99 = number(j, "replan_latency_p99_ms");
-    r.latency_max = number(j, "replan_latency_max_ms");
-    r.planner_p50 = number(j, "planner_time_p50_ms");
-    r.planner_p99 = number(j, "planner_time_p99_ms");
-    r.path_cost = number(j, "path_cost");
+    r.latency_p50 = numberAt(j, "replan_latency_p50_ms");
+    r.latency_p99 = numberAt(j, "replan_latency_p99_ms");
+    r.latency_max = numberAt(j, "replan_latency_max_ms");
+    r.planner_p50 = numberAt(j, "planner_time_p50_ms");
+    r.planner_p99 = numberAt(j, "planner_time_p99_ms");
+    r.path_cost = numberAt(j, "path_cost");
     r.exit_status = j.at("exit_status");
     r.failure = j.at("failure");
     return r;

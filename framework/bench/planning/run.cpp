@@ -11,6 +11,8 @@
 #include <mavplan/registry.hpp>
 #include <mavplan/solve.hpp>
 
+#include <mavplan/json_number.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <sys/resource.h>
@@ -32,10 +34,6 @@ double maxRssMb() {
   getrusage(RUSAGE_SELF, &usage);
   return usage.ru_maxrss / 1024.0;  // Linux: kilobytes
 }
-
-// JSON has no NaN/inf: they are written as null and read back as NaN.
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-double num(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
 
 // Each run is a fresh process, so its first solve would pay for page faults, lazy
 // initialisation in OMPL and FCL and cold caches (measured: A* 18x, RRTConnect 14x slower than
@@ -126,20 +124,20 @@ std::string recordToJson(const RunRecord& r) {
   j["approximate"] = r.approximate;
   j["status"] = r.status;
   j["message"] = r.message;
-  j["time_s"] = num(r.time_s);
-  j["memory_mb"] = num(r.memory_mb);
-  j["length_m"] = num(r.length_m);
-  j["smoothed_length_m"] = num(r.smoothed_length_m);
-  j["path_cost"] = num(r.path_cost);
-  j["min_clearance_m"] = num(r.min_clearance_m);
-  j["mean_deviation_m"] = num(r.mean_deviation_m);
-  j["max_deviation_m"] = num(r.max_deviation_m);
-  j["best_cost"] = num(r.best_cost);
+  j["time_s"] = jsonNumber(r.time_s);
+  j["memory_mb"] = jsonNumber(r.memory_mb);
+  j["length_m"] = jsonNumber(r.length_m);
+  j["smoothed_length_m"] = jsonNumber(r.smoothed_length_m);
+  j["path_cost"] = jsonNumber(r.path_cost);
+  j["min_clearance_m"] = jsonNumber(r.min_clearance_m);
+  j["mean_deviation_m"] = jsonNumber(r.mean_deviation_m);
+  j["max_deviation_m"] = jsonNumber(r.max_deviation_m);
+  j["best_cost"] = jsonNumber(r.best_cost);
   j["smoothing"] = r.smoothing;
   j["sampler"] = r.sampler;
   j["sampler_samples"] = r.sampler_samples;
   nlohmann::json progress = nlohmann::json::array();
-  for (const auto& [t, c] : r.progress) progress.push_back({num(t), num(c)});
+  for (const auto& [t, c] : r.progress) progress.push_back({jsonNumber(t), jsonNumber(c)});
   j["progress"] = progress;
   return j.dump();
 }
@@ -161,19 +159,20 @@ RunRecord recordFromJson(const std::string& text, const std::string& where) {
     r.approximate = j.at("approximate").get<bool>();
     r.status = j.at("status").get<std::string>();
     r.message = j.at("message").get<std::string>();
-    r.time_s = num(j.at("time_s"));
-    r.memory_mb = num(j.at("memory_mb"));
-    r.length_m = num(j.at("length_m"));
-    r.smoothed_length_m = num(j.at("smoothed_length_m"));
-    r.path_cost = num(j.at("path_cost"));
-    r.min_clearance_m = num(j.at("min_clearance_m"));
-    r.mean_deviation_m = num(j.at("mean_deviation_m"));
-    r.max_deviation_m = num(j.at("max_deviation_m"));
-    r.best_cost = num(j.at("best_cost"));
+    r.time_s = numberFromJson(j.at("time_s"));
+    r.memory_mb = numberFromJson(j.at("memory_mb"));
+    r.length_m = numberFromJson(j.at("length_m"));
+    r.smoothed_length_m = numberFromJson(j.at("smoothed_length_m"));
+    r.path_cost = numberFromJson(j.at("path_cost"));
+    r.min_clearance_m = numberFromJson(j.at("min_clearance_m"));
+    r.mean_deviation_m = numberFromJson(j.at("mean_deviation_m"));
+    r.max_deviation_m = numberFromJson(j.at("max_deviation_m"));
+    r.best_cost = numberFromJson(j.at("best_cost"));
     r.smoothing = j.at("smoothing").get<std::string>();
     r.sampler = j.at("sampler").get<std::string>();
     r.sampler_samples = j.at("sampler_samples").get<std::uint64_t>();
-    for (const auto& p : j.at("progress")) r.progress.emplace_back(num(p.at(0)), num(p.at(1)));
+    for (const auto& p : j.at("progress"))
+      r.progress.emplace_back(numberFromJson(p.at(0)), numberFromJson(p.at(1)));
     return r;
   } catch (const nlohmann::json::exception& e) {
     throw Error(where + ": not a bench run record: " + e.what());
