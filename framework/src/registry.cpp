@@ -1,6 +1,7 @@
 #include <mavplan/registry.hpp>
 
 #include <mavplan/config.hpp>
+#include <mavplan/solve.hpp>
 
 #include "probe_space.hpp"
 #include "sampler_usage.hpp"

@@ -6,7 +6,7 @@
 //   RunRecord[] + Manifest --writeOutputs--> results.csv, summary.md, ompl/*.log, plots/*.svg
 // The per-run JSON records are the single source of truth: interrupting, sharding and
 // `bench merge` all just regenerate the outputs from whatever records exist.
-#include <mavplan/solve.hpp>  // Termination
+#include <mavplan/planner_options.hpp>  // Termination
 #include <mavplan/stats.hpp>
 #include <mavplan/world_loader.hpp>
 

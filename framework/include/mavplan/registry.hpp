@@ -13,7 +13,7 @@
 // Everything is validated when the file is loaded (types exist, parameter names, types and
 // ranges, sampler ids), so a typo fails before any planning starts, with file:line.
 #include <mavplan/plugin_loader.hpp>
-#include <mavplan/solve.hpp>  // Termination, Smoothing
+#include <mavplan/planner_options.hpp>  // Termination, Smoothing
 
 #include <map>
 #include <memory>

@@ -2,6 +2,7 @@
 // What happens to a planner's raw path before it is flown or reported: smoothing that never
 // returns a colliding path.
 #include <mavplan/obstacle_query.hpp>
+#include <mavplan/planner_options.hpp>  // Smoothing
 
 #include <memory>
 #include <string>
@@ -11,9 +12,6 @@ class SpaceInformation;
 }
 
 namespace mavplan {
-
-enum class Smoothing { BSpline, Shortcut, None };
-const char* toString(Smoothing smoothing);
 
 struct SmoothingResult {
   Path3 path;

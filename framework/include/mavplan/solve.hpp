@@ -3,6 +3,7 @@
 // termination condition, Planner::solve, the raw path, smoothing and metrics. plan(), the
 // executive's replanner, the bench's runs and the registry's sampler probe all call solve().
 #include <mavplan/path_metrics.hpp>
+#include <mavplan/planner_options.hpp>  // Termination
 #include <mavplan/planning_context.hpp>
 #include <mavplan/smoothing.hpp>
 
@@ -15,12 +16,6 @@
 namespace mavplan {
 
 struct ConfiguredPlanner;
-
-// When a solve stops.
-enum class Termination {
-  FirstSolution,  // at the first exact solution, or at the time limit (the paper's setting)
-  TimeLimit,      // keep improving until the time limit (anytime planners)
-};
 
 struct SolveRequest {
   Termination termination = Termination::FirstSolution;
