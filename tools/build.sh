@@ -14,6 +14,9 @@ case "$preset" in
   tsan) dir=build-tsan; flags=(-DCMAKE_BUILD_TYPE=Debug -DMAVPLAN_SANITIZE=thread) ;;
   *) echo "usage: $0 [release|asan|tsan]" >&2; exit 2 ;;
 esac
+# ccache: paths inside the checkout hashed relative to it, so a fresh clone elsewhere (CI)
+# reuses the objects this machine already compiled.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}"
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
 if [ ! -f "$dir/CMakeCache.txt" ]; then
