@@ -109,5 +109,5 @@ if(MAVPLAN_SANITIZE STREQUAL "")
 endif()
 mavplan_test(test_fly test_fly.cpp)
 target_link_libraries(test_fly PRIVATE mavplan_executive nlohmann_json::nlohmann_json)
-add_dependencies(test_fly mavplan_drone_sim mavplan_map_rtree mavplan_ompl_planners mavplan_trajectory_aware_rrtstar
+add_dependencies(test_fly mavplan mavplan_drone_sim mavplan_map_rtree mavplan_ompl_planners mavplan_trajectory_aware_rrtstar
   mavplan_ellipsoid_sampler mavplan_uniform_sampler mavplan_astar)

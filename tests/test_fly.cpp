@@ -1,7 +1,13 @@
 // Integration: short missions flown by the executive with the simulator drone (lidar, perception
 // pipeline, R-tree map, a registry planner), at a high real-time factor to keep test time small.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -9,6 +15,8 @@
 #include <mavplan/executive/mission.hpp>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
+#include <thread>
 
 namespace {
 
@@ -151,3 +159,42 @@ TEST(Fly, BadMissionFilesNameTheProblem) {
 }
 
 }  // namespace
+
+// A process manager's SIGTERM and a closed terminal's SIGHUP end a flight as Ctrl-C does: the
+// vehicle hovers, every output is written, and the exit status says the goal was not reached.
+TEST(Fly, SigtermAndSighupMidFlightHoverAndWriteTheFlightRecord) {
+  const std::string mission = shortMission(false, false);
+  const std::string exe = std::string(MAVPLAN_BINARY_DIR) + "/bin/mavplan";
+  for (int sig : {SIGTERM, SIGHUP}) {
+    const std::string out = kDir + "/signal_" + std::to_string(sig), log = out + ".log";
+    std::filesystem::remove_all(out);
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      execl(exe.c_str(), exe.c_str(), "fly", mission.c_str(), "--out", out.c_str(), "--speed", "1", "--quiet",
+            nullptr);
+      _exit(127);
+    }
+    // 24 m at 1.5 m/s: about 19 s in the air at speed 1. Past the take-off (2-3 s), before the goal.
+    std::this_thread::sleep_for(std::chrono::seconds(6));
+    int early = 0;
+    ASSERT_EQ(waitpid(pid, &early, WNOHANG), 0) << "fly ended before the signal";
+    ASSERT_EQ(kill(pid, sig), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    std::stringstream text;
+    text << std::ifstream(log).rdbuf();
+    ASSERT_TRUE(WIFEXITED(status)) << "signal " << sig << " killed the process: " << text.str();
+    EXPECT_EQ(WEXITSTATUS(status), 1) << text.str();  // goal not reached
+    ASSERT_TRUE(std::filesystem::exists(out + "/summary.json")) << text.str();
+    const auto j = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    EXPECT_FALSE(j["reached_goal"].get<bool>());
+    EXPECT_EQ(j["reason"].get<std::string>(), "stopped");
+    EXPECT_EQ(j["collisions"].get<int>(), 0);
+    for (const char* f : {"trajectory.csv", "commands.csv", "events.csv", "flight.svg"})
+      EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  }
+}

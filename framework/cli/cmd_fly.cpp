@@ -64,10 +64,12 @@ int run(const FlyOptions& o, const CLI::App& cmd) {
               << std::setw(6) << p.distance_to_go_m << " m   replans " << std::setw(3) << p.replans << "   "
               << std::left << std::setw(15) << executive::toString(p.state) << std::right << std::flush;
   };
-  std::signal(SIGINT, onFlyInterrupt);
+  // Ctrl-C, `kill` and a closed terminal all end the flight the same way: hover, write every
+  // output, exit (a process manager's SIGTERM must not lose the flight record).
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, onFlyInterrupt);
   const auto t0 = std::chrono::steady_clock::now();
   executive::MissionResult result = executive::runMission(spec, options);
-  std::signal(SIGINT, SIG_DFL);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, SIG_DFL);
   if (tty) std::cerr << "\n";
   const std::string dir = o.out.empty() ? defaultOutDir(spec.name) : o.out;
   executive::writeMissionOutputs(result, dir);

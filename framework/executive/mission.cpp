@@ -10,8 +10,11 @@
 #include <mavplan/registry.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 namespace mavplan::executive {
 
@@ -177,11 +180,24 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
   }
 
   Executive exec(drone, map, spec.waypoints, spec.executive, makeRegistryReplanner(registry, rc), processor);
-  exec.setProgressCallback([&](const Progress& p) {
-    if (options.interrupt && options.interrupt->load()) exec.requestStop();
-    if (options.progress) options.progress(p);
-  });
+  if (options.progress) exec.setProgressCallback(options.progress);
+  // The interrupt flag (set by a signal handler, which can do nothing else safely) is watched
+  // apart from the flight's own threads, so it ends the flight in any state.
+  std::atomic<bool> landed{false};
+  std::thread watcher;
+  if (options.interrupt)
+    watcher = std::thread([&] {
+      while (!landed.load()) {
+        if (options.interrupt->load()) {
+          exec.requestStop();
+          return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
   out.run = exec.run();
+  landed = true;
+  if (watcher.joinable()) watcher.join();
   if (const auto* truth = dynamic_cast<const SimulationTruth*>(drone.get())) {  // a simulator
     out.sketch = truth->worldSketch();
     const GroundTruth gt = truth->groundTruth();
