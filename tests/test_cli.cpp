@@ -96,3 +96,16 @@ TEST(Cli, PluginsCheckReportsWhatIsWrong) {
   EXPECT_EQ(good.status, 0) << good.all();
   EXPECT_CONTAINS(good.all(), "mavplan::UniformSampler");
 }
+
+// --speed is the simulator's real_time_factor: a NaN, zero-ish or huge factor would stall or
+// race the simulated clock, so it is refused with the range before anything flies.
+TEST(Cli, FlyRefusesASpeedOutsideTheDronesRealTimeFactorRange) {
+  const std::string mission = mavplan::test::sourceConfig("missions/line_x.yaml");
+  for (const char* speed : {"nan", "1e-9", "1e308"}) {
+    const CliRun run = runCli("fly " + mission + " --quiet --out " + std::string(MAVPLAN_TEST_DATA_DIR) +
+                              "/fly_bad_speed --speed " + speed);
+    EXPECT_EQ(run.status, 2) << speed << ": " << run.all();
+    EXPECT_CONTAINS(run.all(), "--speed");
+    EXPECT_CONTAINS(run.all(), "real_time_factor in [");
+  }
+}

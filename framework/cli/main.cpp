@@ -5,6 +5,7 @@
 #include <mavplan/version.hpp>
 
 #include <iostream>
+#include <new>
 
 int main(int argc, char** argv) {
   CLI::App app{"mavplan " MAVPLAN_VERSION_STRING
@@ -29,6 +30,12 @@ int main(int argc, char** argv) {
   try {
     return run ? run() : 2;
   } catch (const mavplan::Error& e) {
+    std::cerr << "mavplan: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "mavplan: error: out of memory\n";
+    return 2;
+  } catch (const std::exception& e) {  // a library's or a plugin's own: still one line, exit 2
     std::cerr << "mavplan: error: " << e.what() << "\n";
     return 2;
   }

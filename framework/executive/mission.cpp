@@ -147,7 +147,17 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
   }
   seedRandom(out.seed + 1);  // before any planner exists (see planning.hpp)
   if (drone_params.has("real_time_factor")) {
-    if (options.speed) drone_params.set("real_time_factor", *options.speed);
+    if (options.speed) {
+      // --speed is the drone's real_time_factor: held to that parameter's declared range (a NaN
+      // or absurd factor would stall or race the simulated clock).
+      for (const ParamSpec& p : catalog.find(PluginKind::Drone, spec.drone_type).cls->params)
+        if (p.name == "real_time_factor" &&
+            !(*options.speed >= p.min.value_or(0.0) && *options.speed <= p.max.value_or(1e300)))
+          throw ConfigError("--speed " + std::to_string(*options.speed) + ": " + spec.drone_type +
+                            " runs at real_time_factor in [" + std::to_string(p.min.value_or(0.0)) + ", " +
+                            std::to_string(p.max.value_or(1e300)) + "]");
+      drone_params.set("real_time_factor", *options.speed);
+    }
     out.speed = drone_params.getDouble("real_time_factor");
   }
   const std::string map_type = options.map_type ? *options.map_type : spec.map_type;
