@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <thread>
 
 namespace mavplan::executive {
@@ -153,9 +154,9 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
       for (const ParamSpec& p : catalog.find(PluginKind::Drone, spec.drone_type).cls->params)
         if (p.name == "real_time_factor" &&
             !(*options.speed >= p.min.value_or(0.0) && *options.speed <= p.max.value_or(1e300)))
-          throw ConfigError("--speed " + std::to_string(*options.speed) + ": " + spec.drone_type +
-                            " runs at real_time_factor in [" + std::to_string(p.min.value_or(0.0)) + ", " +
-                            std::to_string(p.max.value_or(1e300)) + "]");
+          throw ConfigError("--speed " + detail::numberText(*options.speed) + ": " + spec.drone_type +
+                            " runs at real_time_factor in [" + detail::numberText(p.min.value_or(0.0)) + ", " +
+                            detail::numberText(p.max.value_or(1e300)) + "]");
       drone_params.set("real_time_factor", *options.speed);
     }
     out.speed = drone_params.getDouble("real_time_factor");
