@@ -109,3 +109,14 @@ TEST(Cli, FlyRefusesASpeedOutsideTheDronesRealTimeFactorRange) {
     EXPECT_CONTAINS(run.all(), "real_time_factor in [");
   }
 }
+
+// The flight record's directory is checked before take-off: a bad --out is refused at once,
+// not after the whole flight.
+TEST(Cli, FlyRefusesAnUnwritableOutBeforeFlying) {
+  const std::string file = mavplan::test::writeTestFile("fly_out_is_a_file", "not a directory\n");
+  const CliRun run = runCli("fly " + mavplan::test::sourceConfig("missions/line_x.yaml") + " --quiet --out " +
+                            file + "/run");
+  EXPECT_EQ(run.status, 2) << run.all();
+  EXPECT_CONTAINS(run.all(), "--out " + file + "/run: cannot create the directory");
+  EXPECT_EQ(run.out.find("mission "), std::string::npos) << "nothing flew: " << run.all();
+}

@@ -12,6 +12,8 @@
 #include <chrono>
 #include <csignal>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -42,6 +44,17 @@ std::string defaultOutDir(const std::string& name) {
   return s.str();
 }
 
+// "" when `dir` can be created (if missing) and a file written in it; else why not.
+std::string unwritableReason(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return "cannot create the directory (" + ec.message() + ")";
+  const std::string probe = dir + "/.mavplan_write_probe";
+  if (!std::ofstream(probe)) return "cannot write files in it";
+  std::filesystem::remove(probe, ec);
+  return "";
+}
+
 int run(const FlyOptions& o, const CLI::App& cmd) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   executive::MissionSpec spec;
@@ -49,6 +62,13 @@ int run(const FlyOptions& o, const CLI::App& cmd) {
     spec = executive::loadMission(o.mission);
   } catch (const ConfigError& e) {
     std::cerr << "mavplan: error: " << e.what() << "\n";
+    return 2;
+  }
+  // The flight record goes to `dir`: checked writable before take-off, so a bad --out cannot
+  // lose a whole flight after it is flown.
+  const std::string dir = o.out.empty() ? defaultOutDir(spec.name) : o.out;
+  if (const std::string why = unwritableReason(dir); !why.empty()) {
+    std::cerr << "mavplan: error: --out " << dir << ": " << why << "\n";
     return 2;
   }
   executive::MissionOptions options;
@@ -71,7 +91,6 @@ int run(const FlyOptions& o, const CLI::App& cmd) {
   executive::MissionResult result = executive::runMission(spec, options);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, SIG_DFL);
   if (tty) std::cerr << "\n";
-  const std::string dir = o.out.empty() ? defaultOutDir(spec.name) : o.out;
   executive::writeMissionOutputs(result, dir);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << std::fixed << std::setprecision(2);
