@@ -120,3 +120,10 @@ TEST(Cli, FlyRefusesAnUnwritableOutBeforeFlying) {
   EXPECT_CONTAINS(run.all(), "--out " + file + "/run: cannot create the directory");
   EXPECT_EQ(run.out.find("mission "), std::string::npos) << "nothing flew: " << run.all();
 }
+
+// liboctomap's "Reading binary octree type OcTree" does not reach the user's terminal.
+TEST(Cli, LoadingAnOctomapWorldPrintsNothingOnStderr) {
+  const CliRun run = runCli("plan " + kProblems + "octomap.yaml --planner rrtconnect");
+  EXPECT_EQ(run.status, 0) << run.all();
+  EXPECT_EQ(run.err.find("Reading binary octree"), std::string::npos) << run.err;
+}

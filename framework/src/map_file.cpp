@@ -1,3 +1,4 @@
+#include "octomap_quiet.hpp"
 #include "pcd_loader.hpp"
 
 #include <mavplan/map_file.hpp>
@@ -91,6 +92,7 @@ std::vector<Scan> readScanDat(const std::string& path) {
 
 std::vector<Eigen::Vector3f> readOctomapOccupied(const std::string& path) {
   std::unique_ptr<octomap::OcTree> tree;
+  const QuietOctomap quiet;
   if (endsWith(path, ".bt")) {
     tree = std::make_unique<octomap::OcTree>(0.1);
     if (!tree->readBinary(path)) throw std::runtime_error(path + ": cannot read as an OctoMap .bt file");

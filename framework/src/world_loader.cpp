@@ -2,6 +2,7 @@
 
 #include <mavplan/shapes.hpp>
 
+#include "octomap_quiet.hpp"
 #include "pcd_loader.hpp"
 
 #include <octomap/AbstractOcTree.h>
@@ -71,6 +72,7 @@ std::shared_ptr<const octomap::OcTree> readOctree(const ConfigNode& node) {
   // reports success), but the stream's fail bit shows that it ran out of data.
   std::ifstream in(path, std::ios::binary);
   if (!in) node.fail("cannot open OctoMap file " + path);
+  const QuietOctomap quiet;
   if (ext == ".bt") {
     auto tree = std::make_shared<octomap::OcTree>(kDefaultResolution);  // the file sets the resolution
     if (!tree->readBinary(in) || in.fail())
