@@ -320,3 +320,16 @@ TEST(SimDrone, LoadsThroughThePluginCatalog) {
 }
 
 }  // namespace
+
+// A take-off above the world's ceiling is refused at once (the vehicle stays landed), not
+// climbed toward for hours.
+TEST(SimDrone, TakeOffAboveTheWorldsCeilingIsRefused) {
+  World world;  // bounds z up to 20 m
+  SimDrone drone(fastConfig(), world);
+  drone.start();
+  ASSERT_TRUE(drone.arm());
+  EXPECT_FALSE(drone.takeOff(world.bounds.max.z() + 1.0));
+  EXPECT_EQ(drone.state(), PlatformState::Landed);
+  EXPECT_TRUE(drone.takeOff(2.0));  // a sane altitude still works
+  drone.stop();
+}

@@ -292,6 +292,9 @@ bool SimDrone::onTakeOff(double altitude_m) {
   if (!d.running || d.stop_requested || d.mode != Mode::Landed) return false;
   if (!std::isfinite(altitude_m) || altitude_m <= d.config.start_position.z() + kTakeOffTolerance_m)
     return false;
+  // Above the world's ceiling the climb would never end in anything the world holds (a take-off
+  // to 9999 m held the mission for hours): refused, the vehicle stays landed.
+  if (altitude_m > d.world.bounds.max.z()) return false;
   d.mode = Mode::TakingOff;
   d.target_altitude_m = altitude_m;
   d.wake.notify_all();
