@@ -10,6 +10,8 @@ add_library(mavplan_framework SHARED
   src/smoothing.cpp
   src/path_metrics.cpp
   src/solve.cpp
+  src/path_check.cpp
+  src/deadline.cpp
   src/shapes.cpp
   src/stats.cpp
   src/ompl_collision.cpp
@@ -29,8 +31,9 @@ target_include_directories(mavplan_framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   ${OMPL_INCLUDE_DIRS})
+find_package(Threads REQUIRED)
 target_link_libraries(mavplan_framework
-  PUBLIC ${OMPL_LIBRARIES} Eigen3::Eigen yaml-cpp
+  PUBLIC ${OMPL_LIBRARIES} Eigen3::Eigen yaml-cpp Threads::Threads
   PRIVATE fcl ${OCTOMAP_LIBRARIES} ${CMAKE_DL_LIBS})
 target_compile_definitions(mavplan_framework PRIVATE
   MAVPLAN_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

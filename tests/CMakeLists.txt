@@ -92,6 +92,13 @@ target_link_libraries(test_state_machine PRIVATE mavplan_executive)
 mavplan_test(test_settings test_settings.cpp)
 target_link_libraries(test_settings PRIVATE mavplan_executive)
 target_link_libraries(test_executive PRIVATE mavplan_executive)
+# Planners that misbehave (tests/plugins/misbehaving_planners.cpp) against solve(), the
+# replanner and the executive.
+mavplan_test(test_speed_cap test_speed_cap.cpp)
+target_link_libraries(test_speed_cap PRIVATE mavplan_executive)
+mavplan_test(test_plan_defences test_plan_defences.cpp)
+target_link_libraries(test_plan_defences PRIVATE mavplan_executive)
+add_dependencies(test_plan_defences test_misbehaving_planners mavplan_ompl_planners)
 add_dependencies(test_executive mavplan_ompl_planners)
 # The simulator (plugins/drone_sim): its library, and the plugin module for the catalog test.
 foreach(t test_sim_world test_sim_lidar test_sim_vehicle test_sim_drone)

@@ -247,7 +247,7 @@ TEST(Replanner, AStartInsideTheMarginHopsOutInsteadOfPlanningWithThePlainBody) {
   mavplan::RobotBody inflated = rc.body;
   inflated.radius_m += rc.safety_margin_m;
   ASSERT_FALSE(world->isFree(request.start, inflated));
-  const ReplanOutcome out = replanOnSnapshot(*registry, rc, request, world);
+  const ReplanOutcome out = replanOnSnapshot(registry, rc, request, world);
   ASSERT_TRUE(out.solved) << out.message;
   ASSERT_GE(out.path.size(), 3u);
   EXPECT_TRUE(out.path.front().isApprox(request.start));
@@ -255,7 +255,7 @@ TEST(Replanner, AStartInsideTheMarginHopsOutInsteadOfPlanningWithThePlainBody) {
   for (std::size_t i = 1; i < out.path.size(); ++i) EXPECT_TRUE(world->isFree(out.path[i], inflated)) << i;
   // Off: the old behaviour, the whole path planned with the plain body, still solves here.
   rc.start_escape_m = 0.0;
-  const ReplanOutcome plain = replanOnSnapshot(*registry, rc, request, world);
+  const ReplanOutcome plain = replanOnSnapshot(registry, rc, request, world);
   ASSERT_TRUE(plain.solved) << plain.message;
   EXPECT_TRUE(plain.path.front().isApprox(request.start));
 }
@@ -280,19 +280,19 @@ TEST(Replanner, AStartInsideTheMarginButNotItsHalfKeepsHalfTheMargin) {
   half.radius_m += 0.5 * rc.safety_margin_m;
   ASSERT_TRUE(world->isSegmentFree(request.start, request.goal, rc.body));
   ASSERT_FALSE(world->isSegmentFree(request.start, request.goal, half));
-  const ReplanOutcome out = replanOnSnapshot(*registry, rc, request, world);
+  const ReplanOutcome out = replanOnSnapshot(registry, rc, request, world);
   ASSERT_TRUE(out.solved) << out.message;
   EXPECT_NEAR(out.margin_m, 0.5 * rc.safety_margin_m, 1e-9);
   for (std::size_t i = 1; i < out.path.size(); ++i)
     EXPECT_TRUE(world->isSegmentFree(out.path[i - 1], out.path[i], half)) << i;
   // Closer than half the margin: the plain body.
   request.start = Vec3(1.4, 0, 2);
-  const ReplanOutcome tight = replanOnSnapshot(*registry, rc, request, world);
+  const ReplanOutcome tight = replanOnSnapshot(registry, rc, request, world);
   ASSERT_TRUE(tight.solved) << tight.message;
   EXPECT_NEAR(tight.margin_m, 0.0, 1e-9);
   // Clear of the margin: all of it.
   request.start = Vec3(0.5, -2, 2);
-  const ReplanOutcome clear = replanOnSnapshot(*registry, rc, request, world);
+  const ReplanOutcome clear = replanOnSnapshot(registry, rc, request, world);
   ASSERT_TRUE(clear.solved) << clear.message;
   EXPECT_NEAR(clear.margin_m, rc.safety_margin_m, 1e-9);
 }

@@ -14,9 +14,12 @@
 #include <mavplan/errors.hpp>
 #include <mavplan/executive/mission.hpp>
 #include <nlohmann/json.hpp>
+
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <tuple>
+#include "test_helpers.hpp"
 
 namespace {
 
@@ -129,6 +132,41 @@ TEST(Fly, AMovingObstacleCrossesThePathMotionAware) {
       FAIL() << "accepted " << text;
     } catch (const mavplan::Error& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The speed cap (docs/reliability.md): a config asking for more flies at the cap, with a
+// warning; a sensor that cannot see far enough, or scans too slowly, refuses before take-off.
+TEST(Fly, NoConfigFliesFasterThanTheVehicleCanStopInsideWhatItHasSeen) {
+  MissionSpec spec = loadMission(shortMission(true, false));
+  spec.executive.controller.max_speed_mps = 10.0;
+  MissionOptions options;
+  options.seed = 1;
+  options.speed = kSpeed;
+  std::vector<std::string> told;
+  options.warn = [&](const std::string& w) { told.push_back(w); };
+  const MissionResult r = runMission(spec, options);
+  ASSERT_FALSE(told.empty());
+  EXPECT_CONTAINS(told[0], "controller.max_speed_mps 10.00 m/s lowered to the safe speed");
+  EXPECT_EQ(r.warnings, told);
+  EXPECT_GT(r.safe_speed_mps, 1.0);
+  EXPECT_LT(r.safe_speed_mps, 3.0);
+  double fastest = 0.0;
+  for (const auto& c : r.run.commands) fastest = std::max(fastest, c.command.velocity_mps.norm());
+  EXPECT_LE(fastest, r.safe_speed_mps + 1e-9);
+  EXPECT_EQ(r.collisions, 0u);
+
+  for (const auto& [key, value, why] :
+       {std::tuple<const char*, double, const char*>{"lidar_max_range_m", 0.5, "no speed is safe"},
+        {"lidar_rate_hz", 0.1, "the sensor scans every 10.00 s but timeouts.clouds_s"}}) {
+    MissionSpec bad = loadMission(shortMission(true, false));
+    bad.drone_params.set(key, value);
+    try {
+      runMission(bad, options);
+      FAIL() << key << " " << value << " flew";
+    } catch (const mavplan::ConfigError& e) {
+      EXPECT_CONTAINS(std::string(e.what()), why);
     }
   }
 }

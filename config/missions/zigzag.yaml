@@ -24,5 +24,5 @@ executive:
   fail_safe_distance_m: 0.2           # below safety_margin_m: mapped obstacle this close: stop, back away
   escape_speed_mps: 1.5
   planner_time_limit_s: 0.5
-timeouts: {mission_s: 200, odometry_s: 0.5, clouds_s: 1.5, planner_s: 2.0}
+timeouts: {mission_s: 200, odometry_s: 0.5, clouds_s: 0.5, planner_s: 2.0}   # 2 m/s is within the speed cap (docs/reliability.md) only if a 0.5 s gap in clouds hovers
 waypoints: [[0, 0, 3], [10, 8, 4], [20, -8, 5], [30, 8, 4], [40, 0, 3]]

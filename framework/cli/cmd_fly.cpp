@@ -77,6 +77,7 @@ int run(const FlyOptions& o, const CLI::App& cmd) {
   if (!o.planner.empty()) options.planner = o.planner;
   if (!o.map.empty()) options.map_type = o.map;
   options.interrupt = &g_interrupted;
+  options.warn = [](const std::string& w) { std::cerr << "mavplan: warning: " << w << "\n"; };
   const bool tty = !o.quiet;
   options.progress = [tty](const executive::Progress& p) {
     if (!tty) return;

@@ -1,9 +1,11 @@
 // mavplan: the command-line tool. Subcommands live in cmd_*.cpp.
 #include "commands.hpp"
 
+#include <mavplan/deadline.hpp>
 #include <mavplan/errors.hpp>
 #include <mavplan/version.hpp>
 
+#include <cstdlib>
 #include <iostream>
 #include <new>
 
@@ -27,16 +29,24 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  int code = 2;
   try {
-    return run ? run() : 2;
+    code = run ? run() : 2;
   } catch (const mavplan::Error& e) {
     std::cerr << "mavplan: error: " << e.what() << "\n";
-    return 2;
   } catch (const std::bad_alloc&) {
     std::cerr << "mavplan: error: out of memory\n";
-    return 2;
   } catch (const std::exception& e) {  // a library's or a plugin's own: still one line, exit 2
     std::cerr << "mavplan: error: " << e.what() << "\n";
-    return 2;
   }
+  // A planner that never returned still runs on its abandoned thread (deadline.hpp): end
+  // without static destructors and dlclose(), which would pull its code from under it.
+  if (mavplan::abandonedCalls() > 0) {
+    std::cerr << "mavplan: note: " << mavplan::abandonedCalls()
+              << " planner call(s) never returned; exiting without clean-up\n";
+    std::cout.flush();
+    std::cerr.flush();
+    std::_Exit(code);
+  }
+  return code;
 }

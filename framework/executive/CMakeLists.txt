@@ -6,6 +6,7 @@ add_library(mavplan_executive SHARED
   command_generator.cpp
   executive.cpp
   safety.cpp
+  speed_cap.cpp
   state_machine.cpp
   replan_tracker.cpp
   replanner.cpp

@@ -41,6 +41,7 @@
 #include <mavplan/executive/safety.hpp>
 #include <mavplan/executive/state_machine.hpp>
 #include <mavplan/latest_slot.hpp>
+#include <mavplan/path_check.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -343,9 +344,15 @@ struct Executive::Impl {
   }
 
   // Back away from the nearest obstacle at escape speed (safety.hpp: escapeTarget).
+  // Only along a segment free for the body, or one that at least ends further from the obstacles
+  // (a vehicle already touching one has no free segment); else hold.
   void publishEscape(const Vec3& p, const ObstacleQueryPtr& snapshot, const std::deque<Vec3>& flown) {
     CommandTarget t;
-    if (const auto next = escapeTarget(p, snapshot.get(), flown)) {
+    const auto next = escapeTarget(p, snapshot.get(), flown);
+    const RobotBody& body = config.estimator.body;
+    if (next && next->allFinite() &&
+        (!snapshot || snapshot->isSegmentFree(p, *next, body) ||
+         snapshot->clearance(*next, body) > snapshot->clearance(p, body))) {
       t.next = *next;
       t.hold = false;
       t.speed_limit_mps = config.escape_speed_mps;
@@ -393,11 +400,24 @@ struct Executive::Impl {
 
   // The planner's answer to the request in flight, if it came: applied to the estimator (or
   // not), recorded, logged.
-  std::optional<ReplanAnswer> takeAnswer(double now, const std::optional<Odometry>& odom) {
-    const std::optional<std::pair<std::uint64_t, ReplanOutcome>> result = plan_result.take();
+  // Checked first against the map as it is now (the plan was made on an older snapshot, by a
+  // planner that may misbehave): finite, and free for the vehicle's true body.
+  std::optional<ReplanAnswer> takeAnswer(double now, const std::optional<Odometry>& odom,
+                                         const ObstacleQueryPtr& current) {
+    std::optional<std::pair<std::uint64_t, ReplanOutcome>> result = plan_result.take();
     if (!result || !replans.isAnswer(result->first)) return std::nullopt;  // none, or a stale one
     TrajectoryEstimator& est = *estimator;
-    const ReplanOutcome& outcome = result->second;
+    ReplanOutcome& outcome = result->second;
+    if (outcome.solved) {
+      PathCheck check;
+      check.map = current.get();
+      check.body = config.estimator.body;
+      if (const std::string defect = pathDefect(outcome.path, check); !defect.empty()) {
+        outcome.solved = false;
+        outcome.message = "plan rejected: its path " + defect + " in the current map";
+        event("plan_rejected", "id " + std::to_string(result->first) + ": " + outcome.message);
+      }
+    }
     const Vec3 here = odom ? odom->pose.position : replans.inFlight()->start;
     ReplanAnswer answer;
     answer.applied = outcome.solved && est.applyReplan(result->first, outcome.path, here);
@@ -460,14 +480,14 @@ struct Executive::Impl {
       in.now_s = now;
       in.mission_timed_out = now - start_s > config.mission_timeout_s;
       const std::optional<Odometry> odom = currentPose();
+      ObstacleQueryPtr snapshot = map_ready ? map->snapshot() : nullptr;
       if (memory.state != ExecState::Done && memory.state != ExecState::Failed && !in.mission_timed_out)
-        in.answer = takeAnswer(now, odom);
+        in.answer = takeAnswer(now, odom, snapshot);
       in.request_in_flight = replans.inFlight().has_value();
       in.has_odometry = odom.has_value();
 
       // The watchdog, and an obstacle closing in faster than the vehicle moves (a mover the
       // tracker missed): the fail-safe before contact.
-      ObstacleQueryPtr snapshot = map_ready ? map->snapshot() : nullptr;
       WatchdogInput w;
       w.now_s = now;
       w.last_odometry_s = odom ? odom->stamp_s : -1e300;

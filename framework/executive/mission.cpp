@@ -3,6 +3,7 @@
 // and the simulator's ground truth.
 #include <mavplan/executive/mission.hpp>
 #include <mavplan/executive/mission_settings.hpp>
+#include <mavplan/executive/speed_cap.hpp>
 #include <mavplan/path_metrics.hpp>
 #include <mavplan/perception/cloud_pipeline.hpp>
 #include <mavplan/planning.hpp>
@@ -155,8 +156,8 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
         if (p.name == "real_time_factor" &&
             !(*options.speed >= p.min.value_or(0.0) && *options.speed <= p.max.value_or(1e300)))
           throw ConfigError("--speed " + detail::numberText(*options.speed) + ": " + spec.drone_type +
-                            " runs at real_time_factor in [" + detail::numberText(p.min.value_or(0.0)) + ", " +
-                            detail::numberText(p.max.value_or(1e300)) + "]");
+                            " runs at real_time_factor in [" + detail::numberText(p.min.value_or(0.0)) +
+                            ", " + detail::numberText(p.max.value_or(1e300)) + "]");
       drone_params.set("real_time_factor", *options.speed);
     }
     out.speed = drone_params.getDouble("real_time_factor");
@@ -190,7 +191,17 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
     };
   }
 
-  Executive exec(drone, map, spec.waypoints, spec.executive, makeRegistryReplanner(registry, rc), processor);
+  // No config may fly faster than the vehicle can stop inside what it has seen (speed_cap.hpp).
+  ExecutiveConfig executive = spec.executive;
+  const SpeedCap cap = safeSpeedCap(
+      executive, drone->sensingLimits(),
+      spec.perception ? spec.perception->obs_avoid_distance_m : std::numeric_limits<double>::infinity());
+  out.safe_speed_mps = cap.cap_mps;
+  out.warnings = applySpeedCap(executive, cap);
+  if (options.warn)
+    for (const std::string& w : out.warnings) options.warn(w);
+
+  Executive exec(drone, map, spec.waypoints, executive, makeRegistryReplanner(registry, rc), processor);
   if (options.progress) exec.setProgressCallback(options.progress);
   // The interrupt flag (set by a signal handler, which can do nothing else safely) is watched
   // apart from the flight's own threads, so it ends the flight in any state.

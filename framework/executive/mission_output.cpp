@@ -71,6 +71,8 @@ std::string summaryJson(const MissionResult& r) {
   j["clouds"] = r.run.clouds;
   j["final_state"] = r.final_state;
   j["reason"] = r.reason;
+  j["safe_speed_mps"] = jsonNumber(r.safe_speed_mps);
+  j["warnings"] = r.warnings;
   j["target_length_m"] = jsonNumber(pathLength(r.run.target));
   return j.dump(2) + "\n";
 }

@@ -80,6 +80,9 @@ const SettingTable<ExecutiveConfig>& executiveSettings() {
        "experimental: a mapped obstacle closing in faster than the vehicle's own speed explains, due to "
        "touch "
        "within this time, also triggers the escape (0: off)"},
+      {"sensing_latency_s", &X::sensing_latency_s, "s", 0.0, 10,
+       "allowance for a cloud's way into the map (perception pipeline + insertion), part of the reaction "
+       "time of the speed cap (docs/reliability.md)"},
       {"retry_delay_s", &X::retry_delay_s, "s", 0.001, 1e3,
        "hover this long after a failed replan before asking again"},
       {"max_consecutive_failures", &X::max_consecutive_failures, "", 1, 1e6, "then the mission fails"},

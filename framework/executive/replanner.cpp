@@ -1,20 +1,35 @@
+#include <mavplan/deadline.hpp>
 #include <mavplan/executive/replanner.hpp>
 #include <mavplan/ompl_collision.hpp>
+#include <mavplan/path_check.hpp>
 #include <mavplan/registry.hpp>
 #include <mavplan/solve.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 namespace mavplan::executive {
 
+bool PlannerQuarantine::contains(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return ids_.count(id) > 0;
+}
+
+void PlannerQuarantine::add(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ids_.insert(id);
+}
+
 namespace {
 // One planner run start -> goal with `body`; the rest of the request (bounds, target) as given.
-ReplanOutcome planOnce(const PlannerRegistry& registry, const std::string& id, double time_limit_s,
-                       const ReplanRequest& request, const Vec3& start_p, const Vec3& goal_p,
-                       const Aabb& bounds, const RobotBody& body, const ObstacleQueryPtr& snapshot) {
-  const PlannerInstance& instance = registry.planner(id);
+// Runs on a thread of its own (callWithDeadline): takes everything by value.
+ReplanOutcome planOnce(std::shared_ptr<const PlannerRegistry> registry, std::string id, double time_limit_s,
+                       ReplanRequest request, Vec3 start_p, Vec3 goal_p, Aabb bounds, RobotBody body,
+                       ObstacleQueryPtr snapshot) {
+  const PlannerInstance& instance = registry->planner(id);
   PlanningContext context;
   context.obstacles = snapshot;
   context.robot = body;
@@ -23,22 +38,67 @@ ReplanOutcome planOnce(const PlannerRegistry& registry, const std::string& id, d
   context.goal = goal_p;
   context.target_trajectory = request.target.size() >= 2 ? request.target : Path3{start_p, goal_p};
   ConfiguredPlanner configured =
-      registry.makePlanner(id, makeSpaceInformation(bounds, snapshot, body), context);
+      registry->makePlanner(id, makeSpaceInformation(bounds, snapshot, body), context);
 
   SolveRequest solve_request;
   solve_request.termination = instance.termination;
   solve_request.time_limit_s = time_limit_s;
-  solve_request.smooth_approximate = false;  // never flown: no time spent on it
-  const SolveResult solved = solve(configured, context, solve_request);
+  solve_request.smooth_approximate = false;                              // never flown: no time spent on it
+  const SolveResult solved = solve(configured, context, solve_request);  // checks the raw path
   ReplanOutcome out;
   out.planner_time_s = solved.time_s;
   if (!solved.exact || solved.path.empty()) {
-    out.message = std::string("planner ") + id + ": " + solved.status;
+    out.message =
+        "planner " + id + ": " + solved.status + (solved.message.empty() ? "" : " (" + solved.message + ")");
     return out;
   }
-  out.path = solved.smoothed->path;
+  // Smoothing is ours, but nothing reaches the vehicle unchecked: a defective smoothed path
+  // gives way to the raw one.
+  PathCheck check;
+  check.map = snapshot.get();
+  check.body = body;
+  check.start = start_p;
+  check.goal = goal_p;
+  check.tolerance_m = 1e-3;
+  out.path = solved.smoothed && pathDefect(solved.smoothed->path, check).empty() ? solved.smoothed->path
+                                                                                 : solved.path;
   out.solved = out.path.size() >= 2;
   if (out.solved) out.solved_by = id;
+  return out;
+}
+
+// planOnce within its hard deadline; a late planner is quarantined and fails.
+ReplanOutcome planGuarded(const std::shared_ptr<const PlannerRegistry>& registry, const std::string& id,
+                          double time_limit_s, const ReplanRequest& request, const Vec3& start_p,
+                          const Vec3& goal_p, const Aabb& bounds, const RobotBody& body,
+                          const ObstacleQueryPtr& snapshot, PlannerQuarantine* quarantine) {
+  ReplanOutcome out;
+  if (quarantine && quarantine->contains(id)) {
+    out.message = "planner " + id + " skipped: it missed its hard deadline earlier";
+    return out;
+  }
+  const double deadline_s = plannerHardDeadlineS(time_limit_s);
+  const auto started = std::chrono::steady_clock::now();
+  std::optional<ReplanOutcome> done;
+  try {
+    done = callWithDeadline<ReplanOutcome>(
+        [=] {
+          return planOnce(registry, id, time_limit_s, request, start_p, goal_p, bounds, body, snapshot);
+        },
+        deadline_s);
+  } catch (const std::exception& e) {
+    out.message = "planner " + id + " threw: " + e.what();
+    return out;
+  }
+  if (done) return *done;
+  if (quarantine) quarantine->add(id);
+  out.planner_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  char b[160];
+  std::snprintf(b, sizeof b,
+                "planner %s did not return within its hard deadline (%.2f s for a %.3f s limit): "
+                "abandoned, not asked again",
+                id.c_str(), deadline_s, time_limit_s);
+  out.message = b;
   return out;
 }
 
@@ -58,14 +118,15 @@ std::optional<Vec3> nearestFreeStart(const ObstacleQuery& map, const Vec3& p, co
 }
 }  // namespace
 
-ReplanOutcome replanOnSnapshot(const PlannerRegistry& registry, const ReplannerConfig& config,
-                               const ReplanRequest& request, const ObstacleQueryPtr& snapshot) {
+ReplanOutcome replanOnSnapshot(std::shared_ptr<const PlannerRegistry> registry, const ReplannerConfig& config,
+                               const ReplanRequest& request, const ObstacleQueryPtr& snapshot,
+                               PlannerQuarantine* quarantine) {
   ReplanOutcome out;
   if (!snapshot) {
     out.message = "no map snapshot";
     return out;
   }
-  const std::string id = config.planner_id.empty() ? registry.defaultPlannerId() : config.planner_id;
+  const std::string id = config.planner_id.empty() ? registry->defaultPlannerId() : config.planner_id;
 
   // The planning volume: everything the request spans, plus a margin, above the floor.
   Aabb bounds{request.start, request.start};
@@ -115,7 +176,8 @@ ReplanOutcome replanOnSnapshot(const PlannerRegistry& registry, const ReplannerC
   const double primary_s = has_fallback && config.primary_time_limit_s > 0.0
                                ? std::min(config.primary_time_limit_s, config.time_limit_s)
                                : config.time_limit_s;
-  out = planOnce(registry, id, primary_s, request, start, request.goal, bounds, body, snapshot);
+  out =
+      planGuarded(registry, id, primary_s, request, start, request.goal, bounds, body, snapshot, quarantine);
   if (!out.solved && has_fallback) {
     // A different planner (by default bidirectional RRT-Connect) for the cases the primary
     // one cannot solve within its share; its time adds to the planner time.
@@ -124,8 +186,8 @@ ReplanOutcome replanOnSnapshot(const PlannerRegistry& registry, const ReplannerC
     const double fallback_s = config.primary_time_limit_s > 0.0
                                   ? std::max(config.time_limit_s - first_s, 0.001)
                                   : config.time_limit_s;
-    out = planOnce(registry, config.fallback_planner_id, fallback_s, request, start, request.goal, bounds,
-                   body, snapshot);
+    out = planGuarded(registry, config.fallback_planner_id, fallback_s, request, start, request.goal, bounds,
+                      body, snapshot, quarantine);
     out.planner_time_s += first_s;
     if (!out.solved) out.message = first_message + "; fallback " + out.message;
   }
@@ -135,9 +197,10 @@ ReplanOutcome replanOnSnapshot(const PlannerRegistry& registry, const ReplannerC
 }
 
 Replanner makeRegistryReplanner(std::shared_ptr<const PlannerRegistry> registry, ReplannerConfig config) {
-  return [registry = std::move(registry), config = std::move(config)](const ReplanRequest& request,
-                                                                      const ObstacleQueryPtr& snapshot) {
-    return replanOnSnapshot(*registry, config, request, snapshot);
+  auto quarantine = std::make_shared<PlannerQuarantine>();
+  return [registry = std::move(registry), config = std::move(config), quarantine](
+             const ReplanRequest& request, const ObstacleQueryPtr& snapshot) {
+    return replanOnSnapshot(registry, config, request, snapshot, quarantine.get());
   };
 }
 

@@ -1,5 +1,7 @@
 #include <mavplan/planning.hpp>
 
+#include <mavplan/deadline.hpp>
+
 #include <mavplan/config.hpp>
 #include <mavplan/ompl_collision.hpp>
 #include <mavplan/registry.hpp>
@@ -8,6 +10,7 @@
 
 #include <ompl/util/RandomNumbers.h>
 
+#include <cstdio>
 #include <sstream>
 
 namespace mavplan {
@@ -79,11 +82,30 @@ PlanResult plan(const PlannerRegistry& registry, const PlanningProblem& problem,
   ConfiguredPlanner configured = registry.makePlanner(result.planner_id, si, context);
   result.sampler_id = configured.sampler_usage.sampler_id;
 
-  SolveRequest solve_request;
-  solve_request.termination = instance.termination;
-  solve_request.time_limit_s = request.time_limit_s;
-  solve_request.metrics = true;
-  const SolveResult solved = solve(configured, context, solve_request);
+  // A planner that ignores its termination condition is abandoned at its hard deadline
+  // (deadline.hpp); what its thread uses is shared with it, except the registry, which must
+  // outlive it (the CLI ends the process with std::_Exit then).
+  struct Work {
+    ConfiguredPlanner configured;
+    PlanningContext context;
+    SolveRequest request;
+  };
+  auto work = std::make_shared<Work>(Work{std::move(configured), context, SolveRequest{}});
+  work->request.termination = instance.termination;
+  work->request.time_limit_s = request.time_limit_s;
+  work->request.metrics = true;
+  const double deadline_s = plannerHardDeadlineS(request.time_limit_s);
+  const std::optional<SolveResult> done = callWithDeadline<SolveResult>(
+      [work] { return solve(work->configured, work->context, work->request); }, deadline_s);
+  if (!done) {
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "planner %s did not return within its hard deadline (%.2f s for a %.3f s time limit): it "
+                  "ignores its termination condition",
+                  result.planner_id.c_str(), deadline_s, request.time_limit_s);
+    throw Error(why);
+  }
+  const SolveResult& solved = *done;
   result.time_s = solved.time_s;
   result.status = solved.status;
   result.exact = result.solved = solved.exact;

@@ -12,6 +12,7 @@
 #   test_plugins/dup1/libtest_duplicate_a.so test::DupSampler
 #   test_plugins/dup2/libtest_duplicate_b.so test::DupSampler again
 #   test_plugins/abort/libtest_abort_planner.so test::AbortPlanner (solve() aborts), test::MemoryHogPlanner
+#   test_plugins/misbehaving/libtest_misbehaving_planners.so  throwing, garbage-returning, hanging planners
 set(MAVPLAN_TEST_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/test_plugins)
 
 # GCC gives some template statics of libstdc++ (e.g. the tag of std::make_shared) the binding
@@ -48,6 +49,9 @@ mavplan_add_test_plugin(test_duplicate_a duplicate_a.cpp ${MAVPLAN_TEST_PLUGIN_O
 mavplan_add_test_plugin(test_duplicate_b duplicate_b.cpp ${MAVPLAN_TEST_PLUGIN_OUTPUT_DIR}/dup2)
 # Misbehaving planners for the bench's failure handling (crash, memory cap).
 mavplan_add_test_plugin(test_abort_planner abort_planner.cpp ${MAVPLAN_TEST_PLUGIN_OUTPUT_DIR}/abort)
+# Planners that throw, return garbage or never return, for the executive's and plan()'s defences.
+mavplan_add_test_plugin(test_misbehaving_planners misbehaving_planners.cpp
+  ${MAVPLAN_TEST_PLUGIN_OUTPUT_DIR}/misbehaving)
 
 # Links although a symbol stays undefined (so no --no-undefined); dlopen(RTLD_NOW) then fails.
 add_library(test_undefined_symbol MODULE undefined_symbol.cpp)

@@ -32,6 +32,15 @@ struct VelocityCommand {
   double yaw_rate_rps = 0.0;
 };
 
+// What the vehicle can see and how fast it can stop: the executive caps its speed by these
+// (docs/reliability.md). Unknown fields stay NaN and the executive assumes the config's worst case.
+struct SensingLimits {
+  double range_m = std::numeric_limits<double>::quiet_NaN();         // farthest obstacle seen
+  double scan_rate_hz = std::numeric_limits<double>::quiet_NaN();    // new clouds per second
+  double response_lag_s = std::numeric_limits<double>::quiet_NaN();  // velocity behind its command
+  double max_decel_mps2 = std::numeric_limits<double>::quiet_NaN();  // the vehicle's braking limit
+};
+
 class DroneInterface {
  public:
   using CloudCallback = std::function<void(const PointCloud& sensor_frame, const Pose& sensor_pose)>;
@@ -54,6 +63,8 @@ class DroneInterface {
 
   // The clock odometry and cloud stamps are on. Default: the wall clock.
   virtual ClockPtr clock() const;
+  // The sensor's range and rate and the vehicle's braking, as far as the backend knows them.
+  virtual SensingLimits sensingLimits() const { return {}; }
 
   // Starts / stops streaming odometry and clouds to the callbacks (backend threads). start()
   // is called after the callbacks are set and before arm(); stop() is idempotent and joins the

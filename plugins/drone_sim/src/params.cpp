@@ -1,5 +1,6 @@
 // The SimDrone's declared parameters (the plugin's ParamSpecs) and their mapping to the config.
 // plugins/drone_sim/README.md documents the same list; keep both in step.
+#include <mavplan/errors.hpp>
 #include <mavplan/sim/sim_drone.hpp>
 
 #include <cmath>
@@ -106,6 +107,12 @@ SimDroneConfig simDroneConfigFromParams(const ParamValues& p) {
   c.lidar_offset.orientation =
       Eigen::Quaterniond(Eigen::AngleAxisd(p.getDouble("lidar_pitch_deg") * kDeg, Vec3::UnitY()));
   c.track_interval_s = p.getDouble("track_interval_s");
+  // Rules between keys, named by key (each key's own range is checked by its spec).
+  if (!(c.lidar.min_range_m < c.lidar.max_range_m))
+    throw ConfigError("lidar_min_range_m (" + std::to_string(c.lidar.min_range_m) +
+                      ") must be below lidar_max_range_m (" + std::to_string(c.lidar.max_range_m) + ")");
+  if (!(c.lidar.min_elevation_deg <= c.lidar.max_elevation_deg))
+    throw ConfigError("lidar_min_elevation_deg must not exceed lidar_max_elevation_deg");
   return c;
 }
 

@@ -230,6 +230,16 @@ SimDrone::~SimDrone() { stop(); }
 
 ClockPtr SimDrone::clock() const { return impl_->clock; }
 
+SensingLimits SimDrone::sensingLimits() const {
+  const SimDroneConfig& c = impl_->config;
+  SensingLimits s;
+  s.range_m = c.lidar_enabled ? c.lidar.max_range_m : 0.0;
+  s.scan_rate_hz = c.lidar_rate_hz;
+  s.response_lag_s = c.vehicle.time_constant_s;
+  s.max_decel_mps2 = c.vehicle.max_accel_mps2;
+  return s;
+}
+
 void SimDrone::start() {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   if (impl_->started) return;

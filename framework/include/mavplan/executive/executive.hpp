@@ -55,6 +55,10 @@ struct ExecutiveConfig {
   // within this time also triggers the fail-safe escape. 0 (default) disables: in 8 seeds of
   // forest_moving it did not reduce collisions (docs/fly/README.md).
   double evade_time_to_contact_s = 0.0;
+  // Allowance for a cloud's way into the map (perception + insertion) in the speed cap
+  // (speed_cap.hpp). Measured medians: 1-4 ms (pipeline + R-tree or OctoMap insertion), 38 ms
+  // for OctoMap fed the raw scan (docs/REPRODUCTION.md); 0.1 s leaves room for a loaded machine.
+  double sensing_latency_s = 0.1;
   double odometry_timeout_s = 0.5;    // clock seconds without odometry: hover
   double cloud_timeout_s = 1.5;       // clock seconds without a cloud: hover (blind)
   double planner_timeout_s = 2.0;     // wall seconds for one replan before it counts as failed

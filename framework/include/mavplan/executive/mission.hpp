@@ -65,6 +65,8 @@ struct MissionOptions {
   std::optional<std::string> map_type;
   std::function<void(const Progress&)> progress;
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT) to end the flight early
+  // Told each warning as it arises, before take-off (e.g. a speed lowered to the safe cap).
+  std::function<void(const std::string&)> warn;
 };
 
 struct MissionResult {
@@ -88,6 +90,8 @@ struct MissionResult {
   double command_rate_hz = 0.0;                                 // measured on the drone's clock
   std::string final_state;
   std::string reason;
+  double safe_speed_mps = 0.0;        // the cap every commanded speed was held to (speed_cap.hpp)
+  std::vector<std::string> warnings;  // what was changed to fly safely, and why
   ExecutiveResult run;
   std::optional<WorldSketch> sketch;
 };

@@ -4,6 +4,8 @@
 #include <mavplan/executive/executive.hpp>
 
 #include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 
 namespace mavplan {
@@ -34,12 +36,28 @@ struct ReplannerConfig {
   double start_escape_m = 1.0;
 };
 
+// Planner ids that missed their hard deadline: not asked again by this replanner (each late
+// call keeps a thread busy for good, deadline.hpp). Thread-safe.
+class PlannerQuarantine {
+ public:
+  bool contains(const std::string& id) const;
+  void add(const std::string& id);
+
+ private:
+  mutable std::mutex mutex_;
+  std::set<std::string> ids_;
+};
+
 // Plans request.start -> request.goal on `snapshot` (the body inflated by the safety margin,
 // falling back to the plain body when the start or goal sits inside the margin), with
-// request.target as the target trajectory. Not thread-safe per call site only in that OMPL's
-// global RNG is shared; one planner thread uses it.
-ReplanOutcome replanOnSnapshot(const PlannerRegistry& registry, const ReplannerConfig& config,
-                               const ReplanRequest& request, const ObstacleQueryPtr& snapshot);
+// request.target as the target trajectory. Every path is checked (path_check.hpp) against the
+// snapshot with the body it was planned with before it is returned; a planner that throws,
+// returns a defective path or misses its hard deadline (plannerHardDeadlineS) fails, and the fallback planner
+// runs. Quarantined planners (when `quarantine` is given) are skipped, late ones added to it. Not thread-safe
+// per call site only in that OMPL's global RNG is shared; one planner thread uses it.
+ReplanOutcome replanOnSnapshot(std::shared_ptr<const PlannerRegistry> registry, const ReplannerConfig& config,
+                               const ReplanRequest& request, const ObstacleQueryPtr& snapshot,
+                               PlannerQuarantine* quarantine = nullptr);
 
 Replanner makeRegistryReplanner(std::shared_ptr<const PlannerRegistry> registry, ReplannerConfig config);
 

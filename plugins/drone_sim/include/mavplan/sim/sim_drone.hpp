@@ -52,6 +52,7 @@ class SimDrone final : public DroneInterface, public SimulationTruth {
   ~SimDrone() override;  // calls stop()
 
   ClockPtr clock() const override;
+  SensingLimits sensingLimits() const override;  // the lidar's range and rate, the vehicle's lag
   GroundTruth groundTruth() const override;
   WorldSketch worldSketch() const override;
   void start() override;  // starts the sim thread (once; later calls do nothing)
