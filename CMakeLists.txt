@@ -31,6 +31,22 @@ elseif(NOT MAVPLAN_SANITIZE STREQUAL "")
   message(FATAL_ERROR "MAVPLAN_SANITIZE must be '', 'address' or 'thread', not '${MAVPLAN_SANITIZE}'")
 endif()
 
+# libFuzzer targets (tests/fuzz/, tools/fuzz.sh): clang only; everything instrumented for
+# coverage and built with ASan + UBSan.
+option(MAVPLAN_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(MAVPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MAVPLAN_FUZZ needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(NOT MAVPLAN_SANITIZE STREQUAL "")
+    message(FATAL_ERROR "MAVPLAN_FUZZ brings its own sanitizers: leave MAVPLAN_SANITIZE empty")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)  # see MAVPLAN_SANITIZE=address above
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # ccache makes CI rebuilds on a reused machine cheap; harmless when absent.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -76,6 +92,10 @@ get_property(MAVPLAN_STOCK_PLUGINS GLOBAL PROPERTY MAVPLAN_PLUGIN_TARGETS)
 add_custom_target(mavplan_runtime DEPENDS mavplan ${MAVPLAN_STOCK_PLUGINS})
 add_subdirectory(examples)
 include(cmake/MavplanPackage.cmake)  # install rules + the CMake package (after every target)
+
+if(MAVPLAN_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -37,7 +37,11 @@ function(mavplan_add_plugin name)
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON
     LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
-  target_link_options(${name} PRIVATE -Wl,--no-undefined)
+  # Not in the fuzz build: clang links its sanitizer runtime into executables only, so a
+  # sanitized module leaves the runtime's symbols for the fuzzer executable to provide.
+  if(NOT MAVPLAN_FUZZ)
+    target_link_options(${name} PRIVATE -Wl,--no-undefined)
+  endif()
   if(NOT ARG_NO_INSTALL)
     install(TARGETS ${name} LIBRARY DESTINATION ${ARG_INSTALL_DESTINATION})
   endif()

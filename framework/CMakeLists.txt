@@ -12,6 +12,7 @@ add_library(mavplan_framework SHARED
   src/solve.cpp
   src/path_check.cpp
   src/deadline.cpp
+  src/input_file.cpp
   src/shapes.cpp
   src/stats.cpp
   src/ompl_collision.cpp
@@ -39,7 +40,7 @@ target_compile_definitions(mavplan_framework PRIVATE
   MAVPLAN_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # World and problem files (YAML primitives, OctoMap, PCD). Separate so only it links PCL.
-add_library(mavplan_world_io SHARED src/world_loader.cpp src/pcd_loader.cpp src/map_file.cpp)
+add_library(mavplan_world_io SHARED src/world_loader.cpp src/pcd_loader.cpp src/octree_file.cpp src/map_file.cpp)
 add_library(mavplan::world_io ALIAS mavplan_world_io)
 target_link_libraries(mavplan_world_io PUBLIC mavplan_framework PRIVATE ${OCTOMAP_LIBRARIES} ${PCL_LIBRARIES})
 target_include_directories(mavplan_world_io PRIVATE ${OCTOMAP_INCLUDE_DIRS})

@@ -36,6 +36,7 @@ target_link_libraries(test_plugin_loader PRIVATE ${CMAKE_DL_LIBS})  # dlopen(RTL
 add_dependencies(test_plugin_loader mavplan_test_plugins)
 mavplan_test(test_world test_world.cpp)
 mavplan_test(test_world_loader test_world_loader.cpp)
+mavplan_test(test_damaged_maps test_damaged_maps.cpp)
 mavplan_test(test_registry test_registry.cpp)
 mavplan_test(test_planning test_planning.cpp)
 mavplan_test(test_solve test_solve.cpp)

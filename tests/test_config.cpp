@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <filesystem>
 #include <fstream>
 
 using mavplan::ConfigError;
@@ -112,4 +115,35 @@ TEST(Config, ListElementsCarryTheirIndexInTheKeyPath) {
   const std::string msg = errorOf([&] { elements[1].required("radius").asDouble(); });
   EXPECT_NE(msg.find("w.yaml:3:14: obstacles[1].radius: expected a number, got 'oops'"), std::string::npos)
       << msg;
+}
+
+// Input files are checked before they are read (input_file.hpp): a FIFO would block the read
+// for good, /dev/zero would never end, a huge file would exhaust memory.
+TEST(InputFiles, OnlyRegularFilesWithinTheirSizeCapAreRead) {
+  const std::string dir = std::string(MAVPLAN_TEST_DATA_DIR) + "/input_files";
+  std::filesystem::create_directories(dir);
+  const std::string fifo = dir + "/fifo.yaml";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const std::string huge = dir + "/huge.yaml";
+  {
+    std::ofstream out(huge, std::ios::binary | std::ios::trunc);
+    out.seekp((std::streamoff(17) << 20) - 1);  // sparse: 17 MiB, nothing written
+    out.put('\n');
+  }
+  const std::pair<std::string, std::string> cases[] = {
+      {fifo, "is a FIFO, expected a regular file"},
+      {"/dev/zero", "is a device, expected a regular file"},
+      {dir, "is a directory, expected a regular file"},
+      {dir + "/missing.yaml", "file not found"},
+      {huge, "is 17.0 MiB, more than the 16.0 MiB such an input may be"},
+  };
+  for (const auto& [path, why] : cases) {
+    try {
+      mavplan::ConfigNode::loadFile(path);
+      ADD_FAILURE() << path << " was read";
+    } catch (const mavplan::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
 }

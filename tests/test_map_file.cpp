@@ -65,7 +65,9 @@ TEST(ScanDat, MalformedLinesNameFileAndLine) {
   const std::string bad_node = writeTestFile("bad_node.dat", "NODE 0 0 zero 0 0 0\n");
   EXPECT_CONTAINS(messageOf<std::runtime_error>([&] { readScanDat(bad_node); }), "bad_node.dat:1");
   EXPECT_CONTAINS(messageOf<std::runtime_error>([&] { readScanDat("/nonexistent/scan.dat"); }),
-                  "cannot open");
+                  "scan file /nonexistent/scan.dat: file not found");
+  // Not a regular file: refused before any read (a FIFO would block, /dev/zero never ends).
+  EXPECT_CONTAINS(messageOf<std::runtime_error>([&] { readScanDat("/dev/zero"); }), "is a device");
   const std::string not_bz2 = writeTestFile("fake.dat.bz2", "1 2 3\n");
   EXPECT_CONTAINS(messageOf<std::runtime_error>([&] { readScanDat(not_bz2); }), "bzip2");
 }

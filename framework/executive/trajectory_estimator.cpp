@@ -1,6 +1,7 @@
 #include <mavplan/bspline.hpp>
 #include <mavplan/errors.hpp>
 #include <mavplan/executive/trajectory_estimator.hpp>
+#include <mavplan/input_file.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -44,6 +45,7 @@ Path3 splitWaypoints(const Path3& waypoints, double split_distance_m) {
 }
 
 Path3 readWaypointsCsv(const std::string& path) {
+  checkInputFile(path, kMaxConfigFileBytes, "waypoint file");
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open waypoint file");
   Path3 out;

@@ -1,4 +1,5 @@
 #include <mavplan/config.hpp>
+#include <mavplan/input_file.hpp>
 
 #include <cerrno>
 #include <cmath>
@@ -34,9 +35,8 @@ ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file,
     : node_(std::move(node)), file_(std::move(file)), key_path_(std::move(key_path)) {}
 
 ConfigNode ConfigNode::loadFile(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw ConfigError(path + ": file not found");
-  if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, expected a YAML file");
+  if (const std::string why = inputFileProblem(path, kMaxConfigFileBytes); !why.empty())
+    throw ConfigError(path + ": " + why);
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot be read");
   std::stringstream text;

@@ -1,4 +1,5 @@
-#include "octomap_quiet.hpp"
+#include <mavplan/input_file.hpp>
+#include "octree_file.hpp"
 #include "pcd_loader.hpp"
 
 #include <mavplan/map_file.hpp>
@@ -23,6 +24,7 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 // The whole file as text, bzip2-decompressed when the name ends in ".bz2".
 std::string readText(const std::string& path) {
+  checkInputFile(path, kMaxDataFileBytes, "scan file");
   if (!endsWith(path, ".bz2")) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::runtime_error(path + ": cannot open");
@@ -91,23 +93,24 @@ std::vector<Scan> readScanDat(const std::string& path) {
 }
 
 std::vector<Eigen::Vector3f> readOctomapOccupied(const std::string& path) {
-  std::unique_ptr<octomap::OcTree> tree;
-  const QuietOctomap quiet;
-  if (endsWith(path, ".bt")) {
-    tree = std::make_unique<octomap::OcTree>(0.1);
-    if (!tree->readBinary(path)) throw std::runtime_error(path + ": cannot read as an OctoMap .bt file");
-  } else {
-    std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(path));
-    auto* as_octree = dynamic_cast<octomap::OcTree*>(any.get());
-    if (as_octree == nullptr) throw std::runtime_error(path + ": not an OctoMap OcTree (.ot) file");
-    any.release();
-    tree.reset(as_octree);
-  }
-  std::vector<Eigen::Vector3f> centres;
+  const std::unique_ptr<octomap::OcTree> tree = detail::readOctreeFile(path);  // octree_file.hpp
   const double res = tree->getResolution();
+  // A pruned leaf covers (size/res)^3 voxels: each is emitted, so maps see the tree's
+  // resolution. Counted first: one pruned node near the root would be 2^45 voxels.
+  constexpr std::size_t kMaxVoxels = 50'000'000;
+  std::size_t total = 0;
+  for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it)
+    if (tree->isNodeOccupied(*it)) {
+      const std::size_t n = std::max<std::size_t>(1, std::lround(it.getSize() / res));
+      total += n * n * n;
+      if (total > kMaxVoxels)
+        throw std::runtime_error(path + ": expands to more than 50,000,000 occupied voxels at " +
+                                 std::to_string(res) + " m");
+    }
+  std::vector<Eigen::Vector3f> centres;
+  centres.reserve(total);
   for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
     if (!tree->isNodeOccupied(*it)) continue;
-    // A pruned leaf covers (size/res)^3 voxels: emit each, so maps see the tree's resolution.
     const int n = std::max(1, static_cast<int>(std::lround(it.getSize() / res)));
     const double first = -0.5 * it.getSize() + 0.5 * res;
     const octomap::point3d c = it.getCoordinate();

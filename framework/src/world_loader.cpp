@@ -1,13 +1,15 @@
+#include <mavplan/input_file.hpp>
 #include <mavplan/world_loader.hpp>
 
 #include <mavplan/shapes.hpp>
 
-#include "octomap_quiet.hpp"
+#include "octree_file.hpp"
 #include "pcd_loader.hpp"
 
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -31,9 +33,8 @@ std::string number(double v) {
 // A file named by `node`, resolved against the YAML file it is written in.
 std::string existingFile(const ConfigNode& node) {
   const std::string path = node.resolvePath(node.asString());
-  std::error_code ec;
-  if (!fs::exists(path, ec)) node.fail("file not found: " + path);
-  if (fs::is_directory(path, ec)) node.fail("is a directory, expected a file: " + path);
+  if (const std::string why = inputFileProblem(path, kMaxDataFileBytes); !why.empty())
+    node.fail(why == "file not found" ? "file not found: " + path : path + " " + why);
   return path;
 }
 
@@ -68,28 +69,26 @@ std::shared_ptr<const octomap::OcTree> readOctree(const ConfigNode& node) {
   const std::string ext = fs::path(path).extension().string();
   if (ext != ".bt" && ext != ".ot")
     node.fail("unsupported OctoMap file '" + path + "'; accepted extensions: .bt, .ot");
-  // Read from a stream we own: OctoMap accepts a truncated file (it stops at end of file and
-  // reports success), but the stream's fail bit shows that it ran out of data.
-  std::ifstream in(path, std::ios::binary);
-  if (!in) node.fail("cannot open OctoMap file " + path);
-  const QuietOctomap quiet;
-  if (ext == ".bt") {
-    auto tree = std::make_shared<octomap::OcTree>(kDefaultResolution);  // the file sets the resolution
-    if (!tree->readBinary(in) || in.fail())
-      node.fail("cannot read OctoMap binary file " + path + " (corrupt, truncated or not a .bt)");
-    return tree;
+  try {
+    return detail::readOctreeFile(path);  // checked before liboctomap parses it (octree_file.hpp)
+  } catch (const std::runtime_error& e) {
+    node.fail(e.what());
   }
-  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
-  if (!tree || in.fail())
-    node.fail("cannot read OctoMap file " + path + " (corrupt, truncated or not a .ot)");
-  if (auto* occupancy = dynamic_cast<octomap::OcTree*>(tree.get())) {
-    tree.release();
-    return std::shared_ptr<const octomap::OcTree>(occupancy);
-  }
-  node.fail("OctoMap file " + path + " holds a " + tree->getTreeType() + ", expected an OcTree");
 }
 
-void addPointCloud(FclWorld& world, const ConfigNode& node, double default_resolution) {
+// Whether any occupied leaf of `tree` overlaps `bounds`.
+bool occupiesBounds(const octomap::OcTree& tree, const Aabb& bounds) {
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const double h = 0.5 * it.getSize();
+    const Vec3 c(it.getX(), it.getY(), it.getZ());
+    if (((c.array() + h) >= bounds.min.array()).all() && ((c.array() - h) <= bounds.max.array()).all())
+      return true;
+  }
+  return false;
+}
+
+void addPointCloud(FclWorld& world, const ConfigNode& node, double default_resolution, const Aabb& bounds) {
   node.allowOnly({"file", "resolution_m"});
   const ConfigNode file = node.required("file");
   const std::string path = existingFile(file);
@@ -101,12 +100,21 @@ void addPointCloud(FclWorld& world, const ConfigNode& node, double default_resol
   } catch (const std::exception& e) {
     file.fail(e.what());
   }
+  std::size_t skipped = 0;
   try {
     // Non-finite points (PCL's NaN placeholders in organised clouds) are skipped.
-    world.addVoxels(points, voxel, "point cloud " + fs::path(path).filename().string());
+    skipped = world.addVoxels(points, voxel, "point cloud " + fs::path(path).filename().string());
   } catch (const std::exception& e) {
-    file.fail(e.what());
+    file.fail(path + ": " + e.what());
   }
+  // A damaged cloud must never become free space.
+  if (skipped == points.size())
+    file.fail("point cloud " + path + " has no finite point (" + std::to_string(points.size()) +
+              " points): an empty map is refused, it would let a planner through anything");
+  if (std::none_of(points.begin(), points.end(),
+                   [&](const Vec3& p) { return p.allFinite() && bounds.contains(p); }))
+    file.fail("point cloud " + path + ": none of its " + std::to_string(points.size() - skipped) +
+              " points lies inside the world bounds (a damaged file, or the wrong frame or units?)");
 }
 
 LoadedWorld loadWorldMap(const ConfigNode& node) {
@@ -116,16 +124,28 @@ LoadedWorld loadWorldMap(const ConfigNode& node) {
   LoadedWorld out;
   out.source = node.file();
   out.bounds = loadBounds(node.required("bounds"));
+  // The planning lattice: resolution_m, else an OctoMap's own voxel size (a 1 m map planned on
+  // the 0.1 m default costs 1,000x the nodes for nothing), else 0.1 m.
+  std::shared_ptr<const octomap::OcTree> tree;
+  const auto octomap = node.optional("octomap");
+  if (octomap) tree = readOctree(*octomap);
   const auto resolution_node = node.optional("resolution_m");
-  const double resolution = resolution_node ? resolution_node->asPositive() : kDefaultResolution;
+  const double resolution = resolution_node ? resolution_node->asPositive()
+                            : tree          ? tree->getResolution()
+                                            : kDefaultResolution;
   out.obstacles = std::make_shared<FclWorld>(resolution);
   if (auto obstacles = node.optional("obstacles"))
     for (const auto& o : obstacles->elements()) addObstacle(*out.obstacles, o);
-  if (auto octomap = node.optional("octomap")) {
-    const std::string name = "octomap " + fs::path(octomap->asString()).filename().string();
-    out.obstacles->addOctree(readOctree(*octomap), name);
+  if (tree) {
+    if (!occupiesBounds(*tree, out.bounds))
+      octomap->fail(
+          "OctoMap file " + existingFile(*octomap) +
+          ": none of its occupied voxels lies inside the world bounds (a damaged file, or the wrong "
+          "frame or units?)");
+    out.obstacles->addOctree(tree, "octomap " + fs::path(octomap->asString()).filename().string());
   }
-  if (auto cloud = node.optional("point_cloud")) addPointCloud(*out.obstacles, *cloud, resolution);
+  if (auto cloud = node.optional("point_cloud"))
+    addPointCloud(*out.obstacles, *cloud, resolution, out.bounds);
   return out;
 }
 

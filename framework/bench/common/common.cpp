@@ -1,4 +1,5 @@
 #include "common.hpp"
+#include <mavplan/input_file.hpp>
 
 #include <mavplan/errors.hpp>
 
@@ -53,6 +54,7 @@ void parseShard(const std::string& text, int& index, int& count) {
 }
 
 std::string readText(const std::string& path) {
+  checkInputFile(path, kMaxConfigFileBytes);
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": file not found");
   std::stringstream s;
