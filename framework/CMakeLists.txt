@@ -13,6 +13,7 @@ add_library(mavplan_framework SHARED
   src/path_check.cpp
   src/deadline.cpp
   src/input_file.cpp
+  src/elf_check.cpp
   src/shapes.cpp
   src/stats.cpp
   src/ompl_collision.cpp

@@ -95,6 +95,9 @@ target_link_libraries(test_settings PRIVATE mavplan_executive)
 target_link_libraries(test_executive PRIVATE mavplan_executive)
 # Planners that misbehave (tests/plugins/misbehaving_planners.cpp) against solve(), the
 # replanner and the executive.
+mavplan_test(test_faults test_faults.cpp)
+target_link_libraries(test_faults PRIVATE mavplan_executive)
+add_dependencies(test_faults mavplan_drone_sim mavplan_map_rtree mavplan_ompl_planners)
 mavplan_test(test_speed_cap test_speed_cap.cpp)
 target_link_libraries(test_speed_cap PRIVATE mavplan_executive)
 mavplan_test(test_plan_defences test_plan_defences.cpp)

@@ -1,6 +1,6 @@
 #pragma once
 // Test doubles for the executive: a kinematic drone on a scaled clock (its own thread streams
-// odometry and empty clouds) and a map whose snapshot is a fixed FclWorld.
+// odometry and one-point clouds (the ground below)) and a map whose snapshot is a fixed FclWorld.
 #include <mavplan/drone.hpp>
 #include <mavplan/map.hpp>
 #include <mavplan/world.hpp>
@@ -97,7 +97,8 @@ class FakeDrone : public DroneInterface {
       if (cloud) next_cloud += 0.1;
       lock.unlock();  // callbacks run without the backend's lock
       if (t < odometry_until_s) publishOdometry(o);
-      if (cloud) publishCloud(PointCloud{t, {}}, o.pose);
+      // One return from the ground below: the executive refuses scans without a finite point.
+      if (cloud) publishCloud(PointCloud{t, {Eigen::Vector3f(0.0f, 0.0f, -2.0f)}}, o.pose);
       lock.lock();
     }
   }

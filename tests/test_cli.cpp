@@ -6,6 +6,9 @@
 #include <sys/wait.h>
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 
 namespace {
@@ -101,12 +104,36 @@ TEST(Cli, PluginsCheckReportsWhatIsWrong) {
 // race the simulated clock, so it is refused with the range before anything flies.
 TEST(Cli, FlyRefusesASpeedOutsideTheDronesRealTimeFactorRange) {
   const std::string mission = mavplan::test::sourceConfig("missions/line_x.yaml");
-  for (const char* speed : {"nan", "1e-9", "1e308"}) {
+  for (const char* speed : {"nan", "0", "1e-9", "1e308"}) {
     const CliRun run = runCli("fly " + mission + " --quiet --out " + std::string(MAVPLAN_TEST_DATA_DIR) +
                               "/fly_bad_speed --speed " + speed);
     EXPECT_EQ(run.status, 2) << speed << ": " << run.all();
+    EXPECT_CONTAINS(run.all(), "mavplan: error: ");
     EXPECT_CONTAINS(run.all(), "--speed");
-    EXPECT_CONTAINS(run.all(), "real_time_factor in [");
+    // Not a number > 0 at all: the option's own check; a number: the drone's range.
+    EXPECT_CONTAINS(run.all(), std::string(speed) == "nan" || std::string(speed) == "0"
+                                   ? "must be a finite number > 0, got '" + std::string(speed) + "'"
+                                   : "real_time_factor in [");
+  }
+}
+
+// A plugin library cut short would be mapped past its end (SIGBUS on first touch): refused
+// with a message before dlopen, in `plugins --check` and in any catalog that finds it.
+TEST(Cli, ATruncatedPluginLibraryIsAnErrorNotACrash) {
+  const std::string dir = std::string(MAVPLAN_TEST_DATA_DIR) + "/truncated_plugin";
+  std::filesystem::create_directories(dir);
+  const std::string good = std::string(MAVPLAN_TEST_PLUGIN_DIR) + "/libtest_good.so";
+  std::ifstream in(good, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 4096u);
+  for (std::size_t cut : {std::size_t(1024), bytes.size() / 2, bytes.size() - 1}) {
+    std::ofstream(dir + "/libtest_cut.so", std::ios::binary | std::ios::trunc) << bytes.substr(0, cut);
+    const CliRun check = runCli("plugins --check " + dir + "/libtest_cut.so");
+    EXPECT_EQ(check.status, 2) << cut << ": " << check.all();
+    EXPECT_CONTAINS(check.all(), "mavplan: error: plugin library");
+    const CliRun list = runCli("plugins --plugin-path " + dir);
+    EXPECT_EQ(list.status, 0) << cut << ": " << list.all();
+    EXPECT_CONTAINS(list.all(), "not loaded");
   }
 }
 

@@ -288,3 +288,44 @@ TEST(StateMachine, APlannerPastItsDeadlineIsGivenUpAsAFailure) {
   i.request_in_flight = false;
   EXPECT_FALSE(step(in(ExecState::Following), i, config()).abandon_request);
 }
+
+namespace {
+
+TEST(StateMachine, InputsLostPastTheLossTimeoutLandOrHandOverAsConfigured) {
+  ExecutiveConfig c = config();
+  c.loss_timeout_s = 3.0;
+  CycleInputs stale = fine(10.0);
+  stale.verdict = WatchdogVerdict::StaleClouds;
+  Decision first = step(in(ExecState::Following), stale, c);
+  EXPECT_EQ(first.command, Command::Hold);
+  EXPECT_DOUBLE_EQ(first.next.stale_since_s, 10.0);
+  stale.now_s = 12.9;
+  EXPECT_EQ(step(first.next, stale, c).command, Command::Hold);  // not yet
+  stale.now_s = 13.0;
+  const Decision lost = step(first.next, stale, c);
+  EXPECT_EQ(lost.command, Command::Land);
+  EXPECT_EQ(lost.next.state, ExecState::Failed);
+  ASSERT_TRUE(lost.finished);
+  EXPECT_NE(lost.finished->find("stale_clouds for 3"), std::string::npos) << *lost.finished;
+  c.on_persistent_loss = "emergency";
+  EXPECT_EQ(step(first.next, stale, c).command, Command::Emergency);
+  c.on_persistent_loss = "hover";
+  EXPECT_EQ(step(first.next, stale, c).command, Command::Hold);
+  // A fresh cycle in between restarts the count.
+  const Decision back = step(first.next, fine(12.0), c);
+  EXPECT_EQ(back.next.stale_since_s, -1e300);
+}
+
+TEST(StateMachine, AnOdometryJumpIsHoveredOutAndNeverCountsAsALoss) {
+  ExecutiveConfig c = config();
+  c.loss_timeout_s = 1.0;
+  CycleInputs jump = fine(10.0);
+  jump.verdict = WatchdogVerdict::OdometryJump;
+  const Decision d = step(in(ExecState::Following), jump, c);
+  EXPECT_EQ(d.command, Command::Hold);
+  EXPECT_EQ(d.next.state, ExecState::Hovering);
+  jump.now_s = 20.0;
+  EXPECT_EQ(step(d.next, jump, c).command, Command::Hold);
+}
+
+}  // namespace

@@ -1354,7 +1354,7 @@ CLASSES = ["ok", "unclear", "crash", "hang"]
 
 def normalize(msg, out_dir):
     msg = msg.replace(out_dir, "DIR")
-    msg = re.sub(r"DIR/cases/[^/\s:'\"]+", "DIR/cases/ID", msg)
+    msg = re.sub(r"(?<![\w.])(?:DIR)?/[^\s:'\",)]+", "PATH", msg)
     msg = re.sub(r"\d+(\.\d+)?([eE][-+]?\d+)?", "N", msg)
     msg = re.sub(r"'[^']*'", "'…'", msg)
     return msg[:200]

@@ -10,6 +10,7 @@ PACKAGES=(
   ompl-demos python3   # ompl_benchmark_statistics: the bench's OMPL logs -> SQLite (test_bench)
   libembree-dev
   libbz2-dev bzip2
+  clang libclang-rt-14-dev   # tools/fuzz.sh: the libFuzzer targets (tests/fuzz/)
 )
 
 missing=()

@@ -3,6 +3,7 @@
 // file's `kind` picks a BenchKind (planning, mapping, mission), which loads, runs, merges and
 // writes.
 #include "commands.hpp"
+#include "validators.hpp"
 
 #include <mavplan/errors.hpp>
 
@@ -58,10 +59,10 @@ void addBenchCommand(CLI::App& app, Action& action) {
       "Comparative runs from a bench YAML (kind: planning | mapping | mission); see docs/bench/README.md");
   cmd->add_option("bench", o->file, "Bench YAML");
   cmd->add_option("--out", o->out, "Output directory (default runs/<name>)");
-  cmd->add_option("--runs", o->runs, "Override every experiment's runs (planning only)")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--runs", o->runs, "Override every experiment's runs (planning only)")->check(kPositive);
   auto* seed =
-      cmd->add_option("--seed", o->seed, "Bench seed (default: the file's); run seeds derive from it");
+      cmd->add_option("--seed", o->seed, "Bench seed (default: the file's); run seeds derive from it")
+          ->check(kUnsigned);
   cmd->add_option(
          "--jobs", o->jobs,
          "Runs (planning), flights (mission) or units (mapping) in parallel processes (timing: --jobs 1 on a "

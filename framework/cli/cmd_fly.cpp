@@ -2,6 +2,7 @@
 // results (summary.json, CSV logs, flight.svg). Exit 0 only when the goal is reached with no
 // collision.
 #include "commands.hpp"
+#include "validators.hpp"
 
 #include <mavplan/errors.hpp>
 #include <mavplan/executive/mission.hpp>
@@ -125,12 +126,11 @@ void addFlyCommand(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "fly", "Fly a mission (drone + map + perception + planner) with the replanning executive");
   cmd->add_option("mission", o->mission, "mission YAML (config/missions/)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();  // missing, a directory, a FIFO...: loadMission says which
   cmd->add_option("--out", o->out, "output directory (default runs/<name>-<time>/)");
-  cmd->add_option("--seed", o->seed, "seed for the simulator and the planner");
+  cmd->add_option("--seed", o->seed, "seed for the simulator and the planner")->check(kUnsigned);
   cmd->add_option("--speed", o->speed, "simulated seconds per wall second (the drone's real_time_factor)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   cmd->add_option("--planner", o->planner, "planner registry id (overrides the mission's)");
   cmd->add_option("--map", o->map, "map plugin type (overrides the mission's), e.g. mavplan::RingBufferMap");
   cmd->add_flag("--quiet", o->quiet, "no progress line");

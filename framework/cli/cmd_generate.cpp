@@ -1,5 +1,6 @@
 // `mavplan generate boxes|forest`: seeded benchmark worlds as problem files.
 #include "commands.hpp"
+#include "validators.hpp"
 
 #include <mavplan/errors.hpp>
 #include <mavplan/world_generator.hpp>
@@ -28,15 +29,6 @@ int write(const GeneratedProblem& p, const std::string& out) {
   return 0;
 }
 
-// CLI11 would wrap "-1" to 2^64 - 1 for an unsigned option.
-const CLI::Validator kUnsigned(
-    [](std::string& value) {
-      return value.find_first_not_of("0123456789") == std::string::npos && !value.empty()
-                 ? std::string()
-                 : "must be a whole number >= 0, got " + value;
-    },
-    "", "unsigned");
-
 // The options every generator has; `seed` is required so a world never depends on a default.
 void addCommon(CLI::App* cmd, GenerateOptions& o, std::uint64_t& seed, int& count, double& robot_radius_m) {
   cmd->add_option("--seed", seed, "Random seed (the world is a pure function of it and the options)")
@@ -47,7 +39,7 @@ void addCommon(CLI::App* cmd, GenerateOptions& o, std::uint64_t& seed, int& coun
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
   cmd->add_option("--robot-radius", robot_radius_m, "Robot sphere radius (m)")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
 }
 
@@ -70,10 +62,10 @@ void addGenerateCommand(CLI::App& app, Action& action) {
   BoxesOptions& b = o->boxes;
   addCommon(boxes, *o, b.seed, b.count, b.robot_radius_m);
   boxes->add_option("--min-size", b.min_size_m, "Smallest box side (m), inclusive")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   boxes->add_option("--max-size", b.max_size_m, "Box sides are below this (m)")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   boxes->callback([o, &action] { action = [o] { return write(generateBoxes(o->boxes), o->out); }; });
 
@@ -82,13 +74,13 @@ void addGenerateCommand(CLI::App& app, Action& action) {
   ForestOptions& f = o->forest;
   addCommon(forest, *o, f.seed, f.count, f.robot_radius_m);
   forest->add_option("--min-radius", f.min_radius_m, "Smallest trunk radius (m), inclusive")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   forest->add_option("--max-radius", f.max_radius_m, "Largest trunk radius (m), inclusive")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   forest->add_option("--min-gap", f.min_gap_m, "Minimum distance between trunk surfaces (m)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   forest->callback([o, &action] { action = [o] { return write(generateForest(o->forest), o->out); }; });
 }

@@ -1,6 +1,7 @@
 // `mavplan plan`: one planning query from a problem file.
 #include "commands.hpp"
 #include "json_output.hpp"
+#include "validators.hpp"
 
 #include <mavplan/planning.hpp>
 #include <mavplan/registry.hpp>
@@ -91,9 +92,10 @@ void addPlanCommand(CLI::App& app, Action& action) {
                   "Planner id from the registry (default: the problem's, else the registry's)");
   cmd->add_option("--planners", o->planners_file, "Planner registry YAML (default: config/planners.yaml)");
   cmd->add_option("--time-limit", o->time_limit_s, "Planning time limit in seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
-  auto* seed = cmd->add_option("--seed", o->seed, "OMPL random seed (default: random, printed)");
+  auto* seed =
+      cmd->add_option("--seed", o->seed, "OMPL random seed (default: random, printed)")->check(kUnsigned);
   cmd->add_flag("--json", o->json, "Print one JSON object instead of the summary");
   cmd->add_flag("--verbose", o->verbose, "Show OMPL's informational messages");
   cmd->callback([o, seed, &action] {

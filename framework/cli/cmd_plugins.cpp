@@ -76,7 +76,7 @@ int check(const std::string& path) {
     }
     return 0;
   } catch (const PluginError& e) {
-    std::cerr << "mavplan: " << path << ": " << e.what() << "\n";
+    std::cerr << "mavplan: error: " << e.what() << "\n";
     return 2;
   }
 }

@@ -26,8 +26,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line like every other bad input, then where to look.
+    std::cerr << "mavplan: error: " << e.what()
+              << " (mavplan --help lists the commands; mavplan COMMAND --help "
+              << "its options)\n";
+    return 2;
   }
   int code = 2;
   try {

@@ -137,6 +137,7 @@ struct Executive::Impl {
   LatestSlot<Odometry> pose;     // odometry thread -> everyone: P_current
   LatestSlot<std::pair<PointCloud, Pose>> cloud_in;  // drone callback -> cloud thread
   std::atomic<double> last_cloud_s{-1e300};
+  std::atomic<double> jump_hold_until_s{-1e300};  // odometry thread -> estimator (odometry jumps)
   std::atomic<bool> map_ready{false};
   std::atomic<std::size_t> clouds{0};
 
@@ -220,16 +221,33 @@ struct Executive::Impl {
     wake(end_mutex, end_cv);
   }
 
-  std::optional<Odometry> currentPose() const { return pose.latest(); }
+  // P_current at `now_s`: the latest odometry carried forward by its velocity over its age (at
+  // most the odometry timeout), so late odometry (a slow link, a busy machine) does not steer
+  // the vehicle from where it was. The stamp stays the message's: the watchdog judges it.
+  std::optional<Odometry> currentPose(double now_s) const {
+    std::optional<Odometry> o = pose.latest();
+    if (o)
+      o->pose.position += o->velocity_mps * std::clamp(now_s - o->stamp_s, 0.0, config.odometry_timeout_s);
+    return o;
+  }
 
   // ---------------------------------------------------------------- cloud thread
   void cloudLoop() {
+    std::size_t empty_scans = 0;
     std::optional<MotionTracker> tracker;
     if (config.motion.enabled) tracker.emplace(config.motion);
     while (true) {
       std::optional<std::pair<PointCloud, Pose>> taken = cloud_in.waitTake();
       if (!taken || stop) return;
       std::pair<PointCloud, Pose>& item = *taken;
+      // A scan without one finite point is no news: a lidar always sees something (the ground
+      // at the least), so an empty or all-NaN scan is a failing sensor, never free space. It
+      // does not count as a fresh cloud (the watchdog hovers the vehicle when they go on).
+      const auto& pts = item.first.points;
+      if (std::none_of(pts.begin(), pts.end(), [](const Eigen::Vector3f& p) { return p.allFinite(); })) {
+        if (empty_scans++ == 0) event("watchdog", "a scan without a finite point: not counted as fresh");
+        continue;
+      }
       try {
         const PointCloud world = processor(item.first, item.second);
         map->insert(world, item.second);
@@ -262,6 +280,17 @@ struct Executive::Impl {
       const double now = clock->now_s();
       if (next < now) next = now + period;  // fell behind (e.g. a slow machine): do not burst
       if (!latest) continue;
+      // A jump the velocity cannot explain: distrust odometry (hover) for a while.
+      if (!trajectory.empty()) {
+        const TrajectorySample& before = trajectory.back();
+        if (odometryJumped(before.position, before.velocity_mps, before.t_s, latest->pose.position,
+                           latest->velocity_mps, latest->stamp_s, config.odometry_jump_m)) {
+          jump_hold_until_s = clock->now_s() + config.odometry_jump_hold_s;
+          event("watchdog", "odometry jumped " +
+                                std::to_string((latest->pose.position - before.position).norm()) + " m in " +
+                                std::to_string(latest->stamp_s - before.t_s) + " s: hovering");
+        }
+      }
       pose.put(*latest);
       TrajectorySample s;
       s.t_s = latest->stamp_s;
@@ -309,13 +338,16 @@ struct Executive::Impl {
       next += period;
       if (next < now) next = now + period;
       const CommandTarget t = target.latest().value_or(CommandTarget{});
-      const std::optional<Odometry> p = currentPose();
+      const std::optional<Odometry> p = currentPose(now);
       CommandInput in;
       in.stamp_s = now;
       in.target = t.next;
       in.final_target = t.final_target;
       in.speed_limit_mps = t.speed_limit_mps;
-      in.hold = t.hold || !p || now - p->stamp_s > config.odometry_timeout_s;
+      // Stale odometry or clouds: hover at once, whatever the estimator last said (it may be
+      // one of its own periods behind).
+      in.hold = t.hold || !p || now - p->stamp_s > config.odometry_timeout_s ||
+                (map_ready && now - last_cloud_s > config.cloud_timeout_s);
       if (p) {
         in.position = p->pose.position;
         in.yaw_rad = yawOf(p->pose);
@@ -323,7 +355,7 @@ struct Executive::Impl {
       const VelocityCommand command = generator.compute(in, now - last);
       last = now;
       drone->sendVelocity(command);  // refused (false) unless Flying: nothing else to do then
-      commands.push_back(CommandSample{now, command, state.load()});
+      commands.push_back(CommandSample{now, command, state.load(), in.hold});
     }
   }
 
@@ -479,7 +511,7 @@ struct Executive::Impl {
       CycleInputs in;
       in.now_s = now;
       in.mission_timed_out = now - start_s > config.mission_timeout_s;
-      const std::optional<Odometry> odom = currentPose();
+      const std::optional<Odometry> odom = currentPose(now);
       ObstacleQueryPtr snapshot = map_ready ? map->snapshot() : nullptr;
       if (memory.state != ExecState::Done && memory.state != ExecState::Failed && !in.mission_timed_out)
         in.answer = takeAnswer(now, odom, snapshot);
@@ -494,6 +526,7 @@ struct Executive::Impl {
       w.last_cloud_s = last_cloud_s;
       w.replan_pending = in.request_in_flight;
       w.replan_wall_age_s = replans.inFlightAgeS(WallClock::now());
+      w.jump_hold_until_s = jump_hold_until_s;
       if (odom && snapshot) w.clearance_m = snapshot->clearance(odom->pose.position, config.estimator.body);
       in.verdict = checkWatchdog(w, config);
       if (in.verdict == WatchdogVerdict::Ok && odom &&
@@ -531,6 +564,14 @@ struct Executive::Impl {
           continue;
         case Command::Escape:
           publishEscape(odom->pose.position, snapshot, flown);
+          continue;
+        case Command::Land:  // the mission has failed (apply() signalled its end)
+          publishTarget(true);
+          drone->land();
+          continue;
+        case Command::Emergency:
+          publishTarget(true);
+          drone->emergencyStop();
           continue;
         default:
           break;

@@ -4,6 +4,7 @@
 #include <mavplan/executive/mission.hpp>
 #include <mavplan/executive/mission_settings.hpp>
 #include <mavplan/executive/speed_cap.hpp>
+#include <mavplan/limits.hpp>
 #include <mavplan/path_metrics.hpp>
 #include <mavplan/perception/cloud_pipeline.hpp>
 #include <mavplan/planning.hpp>
@@ -122,9 +123,22 @@ MissionSpec loadMission(const std::string& path, std::shared_ptr<const PluginCat
   } else {
     m.waypoints = wp.asVec3List();
     for (const Vec3& w : m.waypoints)
-      if (!w.allFinite()) wp.fail("waypoints must be finite numbers");
+      if (!(w.cwiseAbs().maxCoeff() <= kMaxCoordinate_m))
+        wp.fail("waypoints must be finite and within ±100 km");
   }
   if (m.waypoints.size() < 2) wp.fail("a mission needs at least two waypoints");
+  // The estimator splits the path every split_distance_m and samples the spline every
+  // spline_step_m: both held to a million points before anything is allocated.
+  constexpr double kMaxPathPoints = 1e6;
+  if (m.waypoints.size() > kMaxPathPoints) wp.fail("a mission may have at most 1,000,000 waypoints");
+  double length_m = 0.0;
+  for (std::size_t i = 1; i < m.waypoints.size(); ++i)
+    length_m += (m.waypoints[i] - m.waypoints[i - 1]).norm();
+  const EstimatorConfig& est = m.executive.estimator;
+  if (length_m / std::min(est.split_distance_m, est.spline_step_m) > kMaxPathPoints)
+    wp.fail("the " + std::to_string(length_m) + " m path at estimator split_distance_m " +
+            std::to_string(est.split_distance_m) + " / spline_step_m " + std::to_string(est.spline_step_m) +
+            " would be more than 1,000,000 points");
   try {
     m.executive.validate();
   } catch (const std::invalid_argument& e) {

@@ -95,10 +95,11 @@ void writeMissionOutputs(const MissionResult& r, const std::string& dir) {
   }
   {
     auto f = openOut(dir + "/commands.csv");
-    f << "t_s,vx_mps,vy_mps,vz_mps,yaw_rate_rps,state\n";
+    f << "t_s,vx_mps,vy_mps,vz_mps,yaw_rate_rps,state,hold\n";
     for (const auto& c : r.run.commands)
       f << c.t_s << ',' << c.command.velocity_mps.x() << ',' << c.command.velocity_mps.y() << ','
-        << c.command.velocity_mps.z() << ',' << c.command.yaw_rate_rps << ',' << toString(c.state) << '\n';
+        << c.command.velocity_mps.z() << ',' << c.command.yaw_rate_rps << ',' << toString(c.state) << ','
+        << (c.hold ? 1 : 0) << '\n';
   }
   {
     auto f = openOut(dir + "/events.csv");

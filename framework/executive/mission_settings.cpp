@@ -83,6 +83,13 @@ const SettingTable<ExecutiveConfig>& executiveSettings() {
       {"sensing_latency_s", &X::sensing_latency_s, "s", 0.0, 10,
        "allowance for a cloud's way into the map (perception pipeline + insertion), part of the reaction "
        "time of the speed cap (docs/reliability.md)"},
+      {"odometry_jump_m", &X::odometry_jump_m, "m", 0.0, 1e3,
+       "odometry jumping this far beyond what its velocity explains (re-localisation, a GPS glitch): hover "
+       "for `odometry_jump_hold_s` while the map is rebuilt in the new frame (0: no check)"},
+      {"odometry_jump_hold_s", &X::odometry_jump_hold_s, "s", 0.0, 60, "see above"},
+      {"on_persistent_loss", &X::on_persistent_loss, "", -kInf, kInf,
+       "`land` (where it is), `emergency` (the autopilot's emergency) or `hover`: what ends a mission whose "
+       "odometry or clouds stay stale for `timeouts.loss_s`"},
       {"retry_delay_s", &X::retry_delay_s, "s", 0.001, 1e3,
        "hover this long after a failed replan before asking again"},
       {"max_consecutive_failures", &X::max_consecutive_failures, "", 1, 1e6, "then the mission fails"},
@@ -185,6 +192,10 @@ const SettingTable<ExecutiveConfig>& timeoutSettings() {
        "a replan taking longer counts as failed: hover and retry"},
       {"first_odometry_s", &X::first_odometry_timeout_s, "s", 0.001, 1e4,
        "waiting for the drone's first odometry"},
+      {"loss_s", &X::loss_timeout_s, "s", 0.001, 1e5,
+       "odometry or clouds stale this long without a break: the mission fails and "
+       "`executive.on_persistent_loss` "
+       "says what the vehicle does"},
   };
   return table;
 }
@@ -220,6 +231,9 @@ void ExecutiveConfig::validate() const {
   motion.validate();
   checkSettings(executiveSettings(), *this, "executive");
   checkSettings(timeoutSettings(), *this, "timeouts");
+  if (on_persistent_loss != "land" && on_persistent_loss != "emergency" && on_persistent_loss != "hover")
+    throw std::invalid_argument("executive: on_persistent_loss must be land, emergency or hover, not '" +
+                                on_persistent_loss + "'");
   // Planned paths keep safety_margin_m; a fail-safe at or above it would fire on them and loop.
   if (fail_safe_distance_m >= estimator.safety_margin_m && fail_safe_distance_m > 0.0)
     throw std::invalid_argument("executive: fail_safe_distance_m (" + std::to_string(fail_safe_distance_m) +

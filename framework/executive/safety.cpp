@@ -18,6 +18,8 @@ const char* toString(WatchdogVerdict verdict) {
       return "planner_timeout";
     case WatchdogVerdict::FailSafe:
       return "fail_safe";
+    case WatchdogVerdict::OdometryJump:
+      return "odometry_jump";
   }
   return "unknown";
 }
@@ -25,10 +27,20 @@ const char* toString(WatchdogVerdict verdict) {
 WatchdogVerdict checkWatchdog(const WatchdogInput& in, const ExecutiveConfig& config) {
   if (in.clearance_m < config.fail_safe_distance_m) return WatchdogVerdict::FailSafe;
   if (in.now_s - in.last_odometry_s > config.odometry_timeout_s) return WatchdogVerdict::StaleOdometry;
+  if (in.now_s < in.jump_hold_until_s) return WatchdogVerdict::OdometryJump;
   if (in.now_s - in.last_cloud_s > config.cloud_timeout_s) return WatchdogVerdict::StaleClouds;
   if (in.replan_pending && in.replan_wall_age_s > config.planner_timeout_s)
     return WatchdogVerdict::PlannerTimeout;
   return WatchdogVerdict::Ok;
+}
+
+bool odometryJumped(const Vec3& before_p, const Vec3& before_v, double before_s, const Vec3& after_p,
+                    const Vec3& after_v, double after_s, double limit_m) {
+  if (!(limit_m > 0.0)) return false;
+  const double dt = after_s - before_s;
+  if (!(dt > 0.0) || dt > 2.0) return false;  // out of order, or too long apart to judge
+  const Vec3 expected = before_p + 0.5 * (before_v + after_v) * dt;
+  return (after_p - expected).norm() > limit_m;
 }
 
 double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& mapped, const RobotBody& body,

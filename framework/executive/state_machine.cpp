@@ -21,6 +21,10 @@ const char* toString(Command command) {
       return "consult";
     case Command::Follow:
       return "follow";
+    case Command::Land:
+      return "land";
+    case Command::Emergency:
+      return "emergency";
   }
   return "unknown";
 }
@@ -138,8 +142,21 @@ Decision step(const FsmMemory& memory, const CycleInputs& in, const ExecutiveCon
     draft.d.next.escaping = false;
     draft.enter(ExecState::Hovering, "clear again");
   }
-  // 2c. Stale inputs: hover (blind, or not knowing where it is).
-  if (in.verdict == WatchdogVerdict::StaleOdometry || in.verdict == WatchdogVerdict::StaleClouds) {
+  // 2c. Stale inputs: hover (blind, or not knowing where it is); lost for loss_timeout_s:
+  // land or emergency (on_persistent_loss). An odometry jump is hovered out, never a loss.
+  const bool stale =
+      in.verdict == WatchdogVerdict::StaleOdometry || in.verdict == WatchdogVerdict::StaleClouds;
+  if (!stale) draft.d.next.stale_since_s = -1e300;
+  if (stale || in.verdict == WatchdogVerdict::OdometryJump) {
+    FsmMemory& m = draft.d.next;
+    if (stale && m.stale_since_s == -1e300) m.stale_since_s = in.now_s;
+    if (stale && config.on_persistent_loss != "hover" &&
+        in.now_s - m.stale_since_s >= config.loss_timeout_s) {
+      draft.finish(ExecState::Failed,
+                   std::string(toString(in.verdict)) + " for " + std::to_string(in.now_s - m.stale_since_s) +
+                       " s: " + (config.on_persistent_loss == "land" ? "landing" : "emergency stop"));
+      return draft.done(config.on_persistent_loss == "land" ? Command::Land : Command::Emergency);
+    }
     draft.enter(ExecState::Hovering, toString(in.verdict));
     return draft.done(Command::Hold);
   }

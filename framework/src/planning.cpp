@@ -101,7 +101,7 @@ PlanResult plan(const PlannerRegistry& registry, const PlanningProblem& problem,
     char why[200];
     std::snprintf(why, sizeof why,
                   "planner %s did not return within its hard deadline (%.2f s for a %.3f s time limit): it "
-                  "ignores its termination condition",
+                  "ignores its termination condition, or the query is too large for it",
                   result.planner_id.c_str(), deadline_s, request.time_limit_s);
     throw Error(why);
   }

@@ -1,5 +1,7 @@
 #include <mavplan/plugin_loader.hpp>
 
+#include "elf_check.hpp"
+
 #include <mavplan/drone.hpp>
 #include <mavplan/errors.hpp>  // joinList
 #include <mavplan/map.hpp>
@@ -43,6 +45,9 @@ std::shared_ptr<const PluginLibrary> PluginLibrary::open(const std::string& path
   if (!fs::exists(path, ec)) throw PluginFileNotFoundError("plugin library '" + path + "' not found");
   if (!fs::is_regular_file(path, ec))
     throw PluginFileNotFoundError("plugin library '" + path + "' is not a regular file");
+  // Before dlopen: a truncated library would be mapped past its end and crash on first touch.
+  if (const std::string why = detail::elfProblem(path); !why.empty())
+    throw PluginOpenError("plugin library '" + path + "' cannot be opened: it " + why);
 
   dlerror();
   // RTLD_NOW: an unresolved symbol fails here with its name, not later with a crash mid-flight.

@@ -1,6 +1,10 @@
 #include <mavplan/config.hpp>
 #include <mavplan/shapes.hpp>
 
+#include <mavplan/limits.hpp>
+
+#include <algorithm>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -66,7 +70,13 @@ Shape readShape(const ConfigNode& node, bool with_center) {
     s.radius_m = node.required("radius").asPositive();
     s.height_m = node.required("height").asPositive();
   }
-  if (with_center) s.center = node.required("center").asVec3();
+  if (with_center) {
+    const ConfigNode c = node.required("center");
+    s.center = c.asVec3();
+    if (!(s.center.cwiseAbs().maxCoeff() <= kMaxCoordinate_m)) c.fail("must lie within ±100 km (limits.hpp)");
+  }
+  const double biggest = std::max({s.size_m.maxCoeff(), s.radius_m, s.height_m});
+  if (!(biggest <= kMaxSize_m)) node.fail("an obstacle may be at most 100 km in any dimension (limits.hpp)");
   return s;
 }
 

@@ -1,4 +1,5 @@
 #include <mavplan/input_file.hpp>
+#include <mavplan/limits.hpp>
 #include <mavplan/world_loader.hpp>
 
 #include <mavplan/shapes.hpp>
@@ -51,6 +52,9 @@ Aabb loadBounds(const ConfigNode& node) {
   box.min = node.required("min").asVec3();
   box.max = node.required("max").asVec3();
   static const char* axes[] = {"x", "y", "z"};
+  if (!(box.min.cwiseAbs().maxCoeff() <= kMaxCoordinate_m &&
+        box.max.cwiseAbs().maxCoeff() <= kMaxCoordinate_m))
+    node.fail("bounds must lie within ±100 km on every axis (limits.hpp)");
   for (int i = 0; i < 3; ++i) {
     if (!(box.min[i] < box.max[i]))
       node.fail(std::string("min must be < max on every axis; on ") + axes[i] + ": min " +

@@ -8,6 +8,7 @@ add_library(mavplan_sim STATIC
   src/vehicle.cpp
   src/ground_truth.cpp
   src/params.cpp
+  src/faults.cpp
   src/sim_drone.cpp)
 target_include_directories(mavplan_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(mavplan_sim SYSTEM PRIVATE ${EMBREE_INCLUDE_DIRS})

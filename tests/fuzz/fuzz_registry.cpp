@@ -2,6 +2,8 @@
 // planner it accepts can be made for a query.
 #include "fuzz_common.hpp"
 
+#include <mavplan/plugin_loader.hpp>
+
 #include <mavplan/config.hpp>
 #include <mavplan/ompl_collision.hpp>
 #include <mavplan/registry.hpp>
@@ -10,6 +12,9 @@
 #include <ompl/util/Console.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // Holds every plugin library open: a registry's own handles are closed when it goes, and
+  // libFuzzer would then read the unmapped library's coverage counters.
+  static const mavplan::PluginCatalog keep_plugins_loaded;
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   try {
     const mavplan::PlannerRegistry registry =

@@ -14,6 +14,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <utility>
 
 namespace mavplan {
 
@@ -40,17 +41,20 @@ std::optional<R> callWithDeadline(std::function<R()> work, double deadline_s) {
     std::exception_ptr error;
   };
   auto shared = std::make_shared<Shared>();
-  std::thread([shared, work = std::move(work)] {
+  std::thread([shared, fn = std::move(work)]() mutable {
     std::optional<R> value;
     std::exception_ptr error;
     try {
-      value.emplace(work());
+      value.emplace(fn());
     } catch (...) {
       error = std::current_exception();
     }
+    // What `work` captured dies here, before the caller is told: a caller that returns and
+    // unloads plugins must never race this thread destroying a plugin's planner.
+    fn = nullptr;
     std::lock_guard<std::mutex> lock(shared->mutex);
     shared->value = std::move(value);
-    shared->error = error;
+    shared->error = std::move(error);
     shared->done = true;
     if (shared->abandoned) --detail::abandonedCallCount();
     shared->done_cv.notify_all();
@@ -64,8 +68,9 @@ std::optional<R> callWithDeadline(std::function<R()> work, double deadline_s) {
     ++detail::abandonedCallCount();
     return std::nullopt;
   }
-  if (shared->error) std::rethrow_exception(shared->error);
-  return std::move(shared->value);
+  // Taken out, so the thread's last reference to `shared` holds nothing of the plugin's.
+  if (shared->error) std::rethrow_exception(std::exchange(shared->error, nullptr));
+  return std::exchange(shared->value, std::nullopt);
 }
 
 }  // namespace mavplan

@@ -36,10 +36,11 @@ std::vector<ParamSpec> simDroneParamSpecs() {
       typed(ParamType::Int, "seed", "0", "", "seeds the forest generator, lidar and odometry noise", 0.0),
       num("real_time_factor", "1", "", "simulated seconds per wall second (mavplan fly --speed)", 0.01,
           1000.0),
-      num("start_x_m", "0", "m", "start position x (the vehicle starts landed here)"),
-      num("start_y_m", "0", "m", "start position y"),
-      num("start_z_m", "0", "m", "start position z: the ground height the vehicle rests and lands at"),
-      num("start_yaw_deg", "0", "deg", "start heading, from +x counter-clockwise"),
+      num("start_x_m", "0", "m", "start position x (the vehicle starts landed here)", -1e5, 1e5),
+      num("start_y_m", "0", "m", "start position y", -1e5, 1e5),
+      num("start_z_m", "0", "m", "start position z: the ground height the vehicle rests and lands at", -1e4,
+          1e4),
+      num("start_yaw_deg", "0", "deg", "start heading, from +x counter-clockwise", -3600.0, 3600.0),
       num("body_radius_m", "0.3", "m", "ground-truth collision sphere of the vehicle", 0.01, 10.0),
       num("physics_rate_hz", "100", "Hz", "vehicle integration rate (simulated time)", 10.0, 5000.0),
       num("velocity_time_constant_s", "0.25", "s", "first-order lag of velocity and yaw rate", 0.0, 10.0),
@@ -65,12 +66,32 @@ std::vector<ParamSpec> simDroneParamSpecs() {
       num("lidar_min_range_m", "0.3", "m", "returns closer than this are dropped", 0.0, 100.0),
       num("lidar_max_range_m", "30", "m", "no returns beyond this", 0.1, 500.0),
       num("lidar_range_noise_m", "0.02", "m", "Gaussian range noise (std dev) along each ray", 0.0, 5.0),
-      num("lidar_offset_x_m", "0", "m", "sensor position in the body frame (x forward)"),
-      num("lidar_offset_y_m", "0", "m", "sensor position in the body frame (y left)"),
-      num("lidar_offset_z_m", "0.1", "m", "sensor position in the body frame (z up)"),
+      num("lidar_offset_x_m", "0", "m", "sensor position in the body frame (x forward)", -10.0, 10.0),
+      num("lidar_offset_y_m", "0", "m", "sensor position in the body frame (y left)", -10.0, 10.0),
+      num("lidar_offset_z_m", "0.1", "m", "sensor position in the body frame (z up)", -10.0, 10.0),
       num("lidar_pitch_deg", "0", "deg", "sensor pitch in the body frame (positive: nose down)", -90.0, 90.0),
       num("track_interval_s", "0.1", "s", "moving-obstacle tracks in worldSketch(): one point per interval",
           0.001, 60.0),
+      // Fault injection (off by default; docs/reliability.md). Times: simulated seconds after
+      // take-off; a window's length 0: to the end of the flight; a start below 0: never.
+      num("fault_odometry_dropout_at_s", "-1", "s", "no odometry published from then", -1.0, 1e6),
+      num("fault_odometry_dropout_s", "0", "s", "for this long (0: for good)", 0.0, 1e6),
+      num("fault_odometry_delay_at_s", "-1", "s", "odometry delivered late from then on", -1.0, 1e6),
+      num("fault_odometry_delay_s", "0", "s", "by this much", 0.0, 60.0),
+      num("fault_odometry_jump_at_s", "-1", "s", "reported position jumps from then on", -1.0, 1e6),
+      num("fault_odometry_jump_m", "0", "m", "by this much along +y (the scans' sensor pose too)", -1e3, 1e3),
+      num("fault_cloud_dropout_at_s", "-1", "s", "no clouds published from then", -1.0, 1e6),
+      num("fault_cloud_dropout_s", "0", "s", "for this long (0: for good)", 0.0, 1e6),
+      num("fault_cloud_delay_at_s", "-1", "s", "clouds delivered late from then on", -1.0, 1e6),
+      num("fault_cloud_delay_s", "0", "s", "by this much", 0.0, 60.0),
+      num("fault_cloud_empty_at_s", "-1", "s", "clouds published without points from then", -1.0, 1e6),
+      num("fault_cloud_empty_s", "0", "s", "for this long (0: for good)", 0.0, 1e6),
+      num("fault_command_loss_at_s", "-1", "s", "the vehicle ignores commands from then", -1.0, 1e6),
+      num("fault_command_loss_s", "0", "s", "for this long (0: for good)", 0.0, 1e6),
+      num("fault_lidar_fails_at_s", "-1", "s", "the lidar stops for good", -1.0, 1e6),
+      typed(ParamType::Int, "fault_cloud_spurious_points", "0", "",
+            "random returns within 10 m added to every scan", 0.0, 1e6),
+      num("fault_cloud_nan_fraction", "0", "", "share of every scan's points replaced by NaN", 0.0, 1.0),
   };
 }
 
@@ -107,6 +128,24 @@ SimDroneConfig simDroneConfigFromParams(const ParamValues& p) {
   c.lidar_offset.orientation =
       Eigen::Quaterniond(Eigen::AngleAxisd(p.getDouble("lidar_pitch_deg") * kDeg, Vec3::UnitY()));
   c.track_interval_s = p.getDouble("track_interval_s");
+  FaultConfig& f = c.faults;
+  f.odometry_dropout_at_s = p.getDouble("fault_odometry_dropout_at_s");
+  f.odometry_dropout_s = p.getDouble("fault_odometry_dropout_s");
+  f.odometry_delay_at_s = p.getDouble("fault_odometry_delay_at_s");
+  f.odometry_delay_s = p.getDouble("fault_odometry_delay_s");
+  f.odometry_jump_at_s = p.getDouble("fault_odometry_jump_at_s");
+  f.odometry_jump_m = p.getDouble("fault_odometry_jump_m");
+  f.cloud_dropout_at_s = p.getDouble("fault_cloud_dropout_at_s");
+  f.cloud_dropout_s = p.getDouble("fault_cloud_dropout_s");
+  f.cloud_delay_at_s = p.getDouble("fault_cloud_delay_at_s");
+  f.cloud_delay_s = p.getDouble("fault_cloud_delay_s");
+  f.cloud_empty_at_s = p.getDouble("fault_cloud_empty_at_s");
+  f.cloud_empty_s = p.getDouble("fault_cloud_empty_s");
+  f.command_loss_at_s = p.getDouble("fault_command_loss_at_s");
+  f.command_loss_s = p.getDouble("fault_command_loss_s");
+  f.lidar_fails_at_s = p.getDouble("fault_lidar_fails_at_s");
+  f.cloud_spurious_points = int(p.getInt("fault_cloud_spurious_points"));
+  f.cloud_nan_fraction = p.getDouble("fault_cloud_nan_fraction");
   // Rules between keys, named by key (each key's own range is checked by its spec).
   if (!(c.lidar.min_range_m < c.lidar.max_range_m))
     throw ConfigError("lidar_min_range_m (" + std::to_string(c.lidar.min_range_m) +

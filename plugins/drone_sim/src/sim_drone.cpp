@@ -19,6 +19,7 @@
 // finished (or an emergency or stop() ends it). Events missed because the wall clock ran ahead
 // (a slow scan at a high real-time factor) are skipped, never queued: the physics catches up
 // in fixed steps, odometry and scans resume at the next slot.
+#include "faults.hpp"
 #include "gaussian.hpp"
 
 #include <mavplan/errors.hpp>
@@ -59,6 +60,7 @@ struct SimDrone::Impl {
   // does not pass as simulated time.
   std::shared_ptr<ScaledClock> clock;
   Gaussian odometry_noise;  // sim thread only
+  FaultInjector faults;     // guarded by `mutex` (the sim thread and sendVelocity use it)
 
   mutable std::mutex mutex;
   std::condition_variable wake;  // the sim thread waits on it
@@ -82,6 +84,7 @@ struct SimDrone::Impl {
         lidar(c.lidar_enabled ? std::make_unique<Lidar>(world, c.lidar, c.seed ^ 0x6C69646172ULL) : nullptr),
         clock(std::make_shared<ScaledClock>(c.real_time_factor)),
         odometry_noise(c.seed ^ 0x6F646F6D65747279ULL),
+        faults(c.faults, c.seed ^ 0x6661756C74ULL),
         vehicle(c.vehicle, initialState(c)),
         monitor(world, c.body_radius_m),
         tracks(world.moving_obstacles.size()) {
@@ -139,6 +142,7 @@ struct SimDrone::Impl {
     if (mode == Mode::TakingOff && std::abs(target_altitude_m - n.position.z()) < kTakeOffTolerance_m &&
         n.velocity_mps.norm() < kSettledSpeed_mps) {
       mode = Mode::Flying;
+      faults.airborne(t);
       command = VelocityCommand{};
       command_received_s = t;  // hover from here until the first command
       done.notify_all();
@@ -169,6 +173,8 @@ struct SimDrone::Impl {
     while (true) {
       VehicleState state;
       double stamp;
+      std::vector<Odometry> due_odometry;
+      std::vector<std::pair<PointCloud, Pose>> due_clouds;
       {
         std::unique_lock<std::mutex> lock(mutex);
         const double t_next = std::min({t_phys_s + dt, next_odom, config.lidar_enabled ? next_scan : 1e300});
@@ -182,7 +188,13 @@ struct SimDrone::Impl {
         }
         state = vehicle.state();
         stamp = t_phys_s;
+        due_odometry = faults.dueOdometry(stamp);
+        due_clouds = faults.dueClouds(stamp);
       }
+      // Messages the fault injector held back (delays), now due; with no fault, each is due at
+      // once and published in the same iteration it was made.
+      for (const Odometry& o : due_odometry) publishOdometry(o);
+      for (const auto& [cloud, sensor] : due_clouds) publishCloud(cloud, sensor);
       const double now = stamp;
       if (next_odom <= now) {
         Odometry odom;
@@ -194,7 +206,13 @@ struct SimDrone::Impl {
               state.velocity_mps[i] + odometry_noise.next(config.odometry_velocity_noise_mps);
         }
         odom.yaw_rate_rps = state.yaw_rate_rps;
-        publishOdometry(odom);
+        std::vector<Odometry> now_due;
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          faults.odometry(odom, stamp);
+          now_due = faults.dueOdometry(stamp);
+        }
+        for (const Odometry& o : now_due) publishOdometry(o);
         next_odom = nextSlot(next_odom, odom_period, now);
       }
       if (lidar && next_scan <= now) {
@@ -203,7 +221,14 @@ struct SimDrone::Impl {
         Pose sensor;
         sensor.position = body.position + body.orientation * config.lidar_offset.position;
         sensor.orientation = body.orientation * config.lidar_offset.orientation;
-        publishCloud(lidar->scan(sensor, stamp), sensor);
+        PointCloud scan = lidar->scan(sensor, stamp);
+        std::vector<std::pair<PointCloud, Pose>> now_due;
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          faults.cloud(std::move(scan), sensor, stamp);
+          now_due = faults.dueClouds(stamp);
+        }
+        for (const auto& [cloud, pose] : now_due) publishCloud(cloud, pose);
         next_scan = nextSlot(next_scan, scan_period, now);
       }
     }
@@ -333,6 +358,8 @@ bool SimDrone::onSendVelocity(const VelocityCommand& command) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   // Ignored once landing or an emergency has begun (see drone.cpp).
   if (impl_->mode != Mode::Flying) return false;
+  // A lost command (fault injection): sent, never received; the vehicle's own timeout brakes it.
+  if (!impl_->faults.commandArrives(impl_->clock->now_s())) return true;
   impl_->command = command;
   impl_->command_received_s = impl_->clock->now_s();
   return true;

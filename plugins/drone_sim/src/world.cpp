@@ -1,6 +1,7 @@
 // World YAML parsing, the forest generator, motion patterns and signed distances.
 #include <mavplan/config.hpp>
 #include <mavplan/errors.hpp>
+#include <mavplan/limits.hpp>
 #include <mavplan/sim/world.hpp>
 
 #include <algorithm>
@@ -33,11 +34,16 @@ ForestSpec parseForest(const ConfigNode& node) {
   area.allowOnly({"min", "max"});
   const std::vector<double> lo = area.required("min").asDoubles(2), hi = area.required("max").asDoubles(2);
   if (!(hi[0] > lo[0] && hi[1] > lo[1])) area.fail("max must exceed min on both axes");
+  for (double v : {lo[0], lo[1], hi[0], hi[1]})
+    if (!(std::abs(v) <= kMaxCoordinate_m)) area.fail("must lie within ±100 km (limits.hpp)");
   f.min_x = lo[0];
   f.min_y = lo[1];
   f.max_x = hi[0];
   f.max_y = hi[1];
   f.density_per_m2 = node.required("density_per_m2").asDouble(0.0, 10.0);
+  constexpr double kMaxTrees = 1e6;
+  if (f.density_per_m2 * (hi[0] - lo[0]) * (hi[1] - lo[1]) > kMaxTrees)
+    node.fail("density_per_m2 over this area would place more than 1,000,000 trees");
   if (auto r = node.optional("trunk_radius_m"))
     std::tie(f.min_radius_m, f.max_radius_m) = parseRange(*r, 1e-3);
   if (auto h = node.optional("height_m")) std::tie(f.min_height_m, f.max_height_m) = parseRange(*h, 1e-3);
@@ -169,6 +175,9 @@ World parseWorld(const ConfigNode& node, std::uint64_t seed) {
   w.bounds.min = bounds.required("min").asVec3();
   w.bounds.max = bounds.required("max").asVec3();
   if (!(w.bounds.max.array() > w.bounds.min.array()).all()) bounds.fail("max must exceed min on every axis");
+  if (!(w.bounds.min.cwiseAbs().maxCoeff() <= kMaxCoordinate_m &&
+        w.bounds.max.cwiseAbs().maxCoeff() <= kMaxCoordinate_m))
+    bounds.fail("must lie within ±100 km on every axis (limits.hpp)");
   w.ground = node.getBool("ground", true);
   if (auto obstacles = node.optional("obstacles"))
     for (const ConfigNode& o : obstacles->elements()) w.static_obstacles.push_back(readShape(o));

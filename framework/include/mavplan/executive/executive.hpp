@@ -59,6 +59,15 @@ struct ExecutiveConfig {
   // (speed_cap.hpp). Measured medians: 1-4 ms (pipeline + R-tree or OctoMap insertion), 38 ms
   // for OctoMap fed the raw scan (docs/REPRODUCTION.md); 0.1 s leaves room for a loaded machine.
   double sensing_latency_s = 0.1;
+  // Odometry or clouds stale this long (clock seconds, continuously): the mission fails and
+  // the vehicle lands where it is ("land"), is handed to the autopilot's emergency
+  // ("emergency"), or keeps hovering ("hover").
+  double loss_timeout_s = 10.0;
+  std::string on_persistent_loss = "land";
+  // Odometry jumping this far beyond what its velocity explains: hover for odometry_jump_hold_s
+  // (the map is rebuilt from scans in the new frame meanwhile). 0: no check.
+  double odometry_jump_m = 1.0;
+  double odometry_jump_hold_s = 1.0;
   double odometry_timeout_s = 0.5;    // clock seconds without odometry: hover
   double cloud_timeout_s = 1.5;       // clock seconds without a cloud: hover (blind)
   double planner_timeout_s = 2.0;     // wall seconds for one replan before it counts as failed
@@ -108,6 +117,7 @@ struct CommandSample {
   double t_s = 0.0;
   VelocityCommand command;
   ExecState state = ExecState::Idle;
+  bool hold = false;  // a hover command (braking to zero at the controller's acceleration)
 };
 
 struct ReplanRecord {

@@ -13,8 +13,9 @@ namespace mavplan::executive {
 
 struct ExecutiveConfig;
 
-// Most severe first: fail-safe, stale odometry, stale clouds, planner timeout.
-enum class WatchdogVerdict { Ok, StaleOdometry, StaleClouds, PlannerTimeout, FailSafe };
+// Most severe first: fail-safe, stale odometry, an odometry jump being waited out, stale
+// clouds, planner timeout.
+enum class WatchdogVerdict { Ok, StaleOdometry, StaleClouds, PlannerTimeout, FailSafe, OdometryJump };
 const char* toString(WatchdogVerdict verdict);
 
 struct WatchdogInput {
@@ -24,7 +25,13 @@ struct WatchdogInput {
   bool replan_pending = false;
   double replan_wall_age_s = 0.0;
   double clearance_m = std::numeric_limits<double>::infinity();  // mapped obstacles to the body
+  double jump_hold_until_s = -1e300;  // an odometry jump was seen: distrust it until then
 };
+
+// Whether odometry moved from `before` to `after` by more than `limit_m` beyond what their
+// velocities explain (a localisation jump: re-localisation, a GPS glitch). limit 0: never.
+bool odometryJumped(const Vec3& before_p, const Vec3& before_v, double before_s, const Vec3& after_p,
+                    const Vec3& after_v, double after_s, double limit_m);
 WatchdogVerdict checkWatchdog(const WatchdogInput& input, const ExecutiveConfig& config);
 
 // The fastest a vehicle at p may head toward `next` and still stop, braking at brake_mps2,

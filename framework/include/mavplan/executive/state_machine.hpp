@@ -31,6 +31,7 @@ struct FsmMemory {
   double retry_at_s = -1e300;       // no new replan request before this (clock)
   double backoff_until_s = -1e300;  // backing off along the flown path until this (clock)
   int consecutive_failures = 0;
+  double stale_since_s = -1e300;  // odometry or clouds stale since then (-1e300: not stale)
 };
 
 struct ReplanAnswer {
@@ -52,13 +53,15 @@ struct CycleInputs {
 };
 
 enum class Command {
-  None,     // send nothing new (the mission ended, or it failed this cycle)
-  Hold,     // hold position
-  Evade,    // fly away from the mover (CycleInputs::evasion's direction)
-  Escape,   // back away from the nearest obstacle (the fail-safe)
-  Backoff,  // back off along the flown path (after repeated failures)
-  Consult,  // run the estimator, then afterEstimator()
-  Follow,   // fly T_online (Decision::hold: with zero speed)
+  None,       // send nothing new (the mission ended, or it failed this cycle)
+  Hold,       // hold position
+  Evade,      // fly away from the mover (CycleInputs::evasion's direction)
+  Escape,     // back away from the nearest obstacle (the fail-safe)
+  Backoff,    // back off along the flown path (after repeated failures)
+  Consult,    // run the estimator, then afterEstimator()
+  Follow,     // fly T_online (Decision::hold: with zero speed)
+  Land,       // inputs lost past loss_timeout_s: land where it is (the mission has failed)
+  Emergency,  // ... or stop the motors / hover by the autopilot's emergency (on_persistent_loss)
 };
 const char* toString(Command command);
 

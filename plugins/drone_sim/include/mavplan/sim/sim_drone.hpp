@@ -17,6 +17,23 @@
 
 namespace mavplan::sim {
 
+// Faults the simulator injects, for the executive's fail-safes (docs/reliability.md). Times
+// are simulated seconds after take-off ends; a window's length 0 means to the end of the
+// flight; an `_at_s` below 0 (the default) means never.
+struct FaultConfig {
+  double odometry_dropout_at_s = -1, odometry_dropout_s = 0;  // no odometry published
+  double odometry_delay_at_s = -1, odometry_delay_s = 0;      // each message delivered this late
+  double odometry_jump_at_s = -1, odometry_jump_m = 0;        // reported position shifted along +y
+  double cloud_dropout_at_s = -1, cloud_dropout_s = 0;        // no clouds published
+  double cloud_delay_at_s = -1, cloud_delay_s = 0;            // each cloud delivered this late
+  double cloud_empty_at_s = -1, cloud_empty_s = 0;            // clouds published without points
+  double command_loss_at_s = -1, command_loss_s = 0;          // the vehicle ignores commands
+  double lidar_fails_at_s = -1;                               // no clouds from then on
+  int cloud_spurious_points = 0;                              // random returns added to every scan
+  double cloud_nan_fraction = 0;                              // share of each scan's points made NaN
+  bool any() const;
+};
+
 struct SimDroneConfig {
   std::uint64_t seed = 0;         // forest (when loaded from params) and all noise
   double real_time_factor = 1.0;  // simulated seconds per wall second
@@ -36,6 +53,7 @@ struct SimDroneConfig {
   Pose lidar_offset;              // sensor pose in the body frame
   double track_interval_s = 0.1;  // moving-obstacle tracks: one point per this much sim time
   VehicleConfig vehicle;
+  FaultConfig faults;  // none by default
 };
 
 // The declared parameters of the plugin type, and the config they describe. `world_file` is
