@@ -114,3 +114,23 @@ TEST(ReplanTracker, AConflictThatGoesAwayWithoutAPlanStartsTheNextOneAfresh) {
   const ReplanRecord& r = tracker.answered(solvedOutcome(), true, 0.0, t0 + std::chrono::milliseconds(1010));
   EXPECT_NEAR(r.latency_ms, 10.0, 1e-3);
 }
+
+namespace {
+
+// The way back along the flown path is blocked (a wall right behind): another 1 m step that
+// is free, never one into the wall or down toward the (unmapped) ground.
+TEST(ChooseEscape, WhenTheWayBackIsBlockedAnotherFreeStepIsTaken) {
+  mavplan::FclWorld world;
+  world.addBox(mavplan::Vec3(-0.8, 0, 2), mavplan::Vec3(0.4, 6, 6));  // behind: x in [-1, -0.6]
+  world.addBox(mavplan::Vec3(0.45, 0, 2), mavplan::Vec3(0.1, 6, 6));  // ahead, 0.1 m from the body
+  const mavplan::RobotBody body = mavplan::RobotBody::sphere(0.3);
+  const mavplan::Vec3 p(0.0, 0, 2);
+  std::deque<mavplan::Vec3> flown{mavplan::Vec3(-2, 0, 2)};  // came through where the wall now is
+  const auto q = mavplan::executive::chooseEscape(p, &world, flown, body);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_TRUE(world.isSegmentFree(p, *q, body) || world.clearance(*q, body) > world.clearance(p, body));
+  EXPECT_GE(q->z(), p.z() - 1e-9);
+  EXPECT_NEAR((*q - p).norm(), 1.0, 1e-6);
+}
+
+}  // namespace

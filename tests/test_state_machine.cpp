@@ -329,3 +329,27 @@ TEST(StateMachine, AnOdometryJumpIsHoveredOutAndNeverCountsAsALoss) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(StateMachine, AnEscapeThatCannotClearEndsTheMissionHovering) {
+  ExecutiveConfig c = config();
+  c.escape_timeout_s = 30.0;
+  CycleInputs close = fine(10.0);
+  close.verdict = WatchdogVerdict::FailSafe;
+  close.clearance_m = 0.1;
+  const Decision first = step(in(ExecState::Following), close, c);
+  EXPECT_EQ(first.command, Command::Escape);
+  EXPECT_DOUBLE_EQ(first.next.escaping_since_s, 10.0);
+  CycleInputs still = fine(39.0);
+  still.clearance_m = 0.15;
+  EXPECT_EQ(step(first.next, still, c).command, Command::Escape);  // 29 s: still trying
+  still.now_s = 40.5;
+  const Decision stuck = step(first.next, still, c);
+  EXPECT_EQ(stuck.command, Command::Hold);
+  EXPECT_EQ(stuck.next.state, ExecState::Failed);
+  ASSERT_TRUE(stuck.finished);
+  EXPECT_NE(stuck.finished->find("did not clear the obstacle within 30"), std::string::npos);
+}
+
+}  // namespace

@@ -177,6 +177,7 @@ struct Executive::Impl {
   std::vector<ExecEvent> events;
   std::vector<TrajectorySample> trajectory;  // odometry thread
   std::vector<CommandSample> commands;       // command thread
+  std::vector<CycleSample> cycles;           // estimator thread
   ReplanTracker replans;                     // estimator thread
   std::size_t planner_failures = 0;          // estimator thread
 
@@ -376,15 +377,11 @@ struct Executive::Impl {
   }
 
   // Back away from the nearest obstacle at escape speed (safety.hpp: escapeTarget).
-  // Only along a segment free for the body, or one that at least ends further from the obstacles
-  // (a vehicle already touching one has no free segment); else hold.
+  // Only along a segment free for the body, or one that at least ends further from the
+  // obstacles (safety.hpp: chooseEscape); else hold.
   void publishEscape(const Vec3& p, const ObstacleQueryPtr& snapshot, const std::deque<Vec3>& flown) {
     CommandTarget t;
-    const auto next = escapeTarget(p, snapshot.get(), flown);
-    const RobotBody& body = config.estimator.body;
-    if (next && next->allFinite() &&
-        (!snapshot || snapshot->isSegmentFree(p, *next, body) ||
-         snapshot->clearance(*next, body) > snapshot->clearance(p, body))) {
+    if (const auto next = chooseEscape(p, snapshot.get(), flown, config.estimator.body)) {
       t.next = *next;
       t.hold = false;
       t.speed_limit_mps = config.escape_speed_mps;
@@ -507,6 +504,15 @@ struct Executive::Impl {
       const double now = clock->now_s();
       if (now >= next) next += period;
       if (next < now) next = now + period;
+      // Timed to the end of the cycle (whichever `continue` ends it).
+      struct CycleTimer {
+        std::vector<CycleSample>& out;
+        double t_s;
+        WallClock::time_point start = WallClock::now();
+        ~CycleTimer() {
+          out.push_back({t_s, static_cast<float>(1e3 * wallSeconds(start, WallClock::now()))});
+        }
+      } timer{cycles, now};
 
       CycleInputs in;
       in.now_s = now;
@@ -675,6 +681,7 @@ struct Executive::Impl {
     }
     result.trajectory = std::move(trajectory);
     result.commands = std::move(commands);
+    result.cycles = std::move(cycles);
     result.replans = replans.takeRecords();
     result.clouds = clouds;
     result.planner_failures = planner_failures;

@@ -1,5 +1,6 @@
 // What a flight leaves behind: summary.json, CSV logs and the flight picture.
 #include <mavplan/executive/mission.hpp>
+#include <mavplan/stats.hpp>
 #include <mavplan/svg.hpp>
 
 #include <mavplan/json_number.hpp>
@@ -68,6 +69,14 @@ std::string summaryJson(const MissionResult& r) {
           {jsonNumber(c.position.x()), jsonNumber(c.position.y()), jsonNumber(c.position.z())}}});
   j["path_cost"] = jsonNumber(r.path_cost);
   j["command_rate_hz"] = jsonNumber(r.command_rate_hz);
+  std::vector<double> cycle_ms;
+  cycle_ms.reserve(r.run.cycles.size());
+  for (const auto& c : r.run.cycles) cycle_ms.push_back(c.wall_ms);
+  const Percentiles cycles = percentiles(std::move(cycle_ms));
+  j["estimator_cycle_ms"] = {{"p50", jsonNumber(cycles.p50)},
+                             {"p99", jsonNumber(cycles.p99)},
+                             {"max", jsonNumber(cycles.max)},
+                             {"count", cycles.count}};
   j["clouds"] = r.run.clouds;
   j["final_state"] = r.final_state;
   j["reason"] = r.reason;
@@ -100,6 +109,11 @@ void writeMissionOutputs(const MissionResult& r, const std::string& dir) {
       f << c.t_s << ',' << c.command.velocity_mps.x() << ',' << c.command.velocity_mps.y() << ','
         << c.command.velocity_mps.z() << ',' << c.command.yaw_rate_rps << ',' << toString(c.state) << ','
         << (c.hold ? 1 : 0) << '\n';
+  }
+  {
+    auto f = openOut(dir + "/cycles.csv");
+    f << "t_s,wall_ms\n";
+    for (const auto& c : r.run.cycles) f << c.t_s << ',' << c.wall_ms << '\n';
   }
   {
     auto f = openOut(dir + "/events.csv");

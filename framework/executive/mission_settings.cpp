@@ -71,6 +71,10 @@ const SettingTable<ExecutiveConfig>& executiveSettings() {
        "must be below `safety_margin_m` (planned paths keep that margin, so a larger fail-safe would fire on "
        "them)"},
       {"escape_speed_mps", &X::escape_speed_mps, "m/s", 0.01, 100, "speed of backing away"},
+      {"escape_timeout_s", &X::escape_timeout_s, "s", 0.1, 1e5,
+       "an escape that has not cleared the obstacle after this long (boxed in) fails the mission; the "
+       "vehicle "
+       "hovers"},
       {"clearance_brake_mps2", &X::clearance_brake_mps2, "m/s²", 0.0, 100,
        "the speed toward the nearest mapped obstacle is capped so that braking at this deceleration stops "
        "the "
@@ -111,6 +115,10 @@ const SettingTable<ReplannerConfig>& replannerSettings() {
        "is "
        "what keeps replans off it (body + margin + tracking slack)"},
       {"max_altitude_m", &R::max_altitude_m, "m", -1e4, 1e9, "ceiling of the planning volume", "none"},
+      {"vertical_margin_m", &R::vertical_margin_m, "m", 0.0, 1e3,
+       "the planning volume reaches only this far above and below the request's points: the lidar sees "
+       "±15° and the instance map forgets what it no longer sees, so a path climbing over a trunk would pass "
+       "its top unseen"},
       {"fallback_planner", &R::fallback_planner_id, "", -kInf, kInf,
        "registry id tried when the mission's planner fails a replan (same time limit, body and volume); "
        "`\"\"`: none"},

@@ -136,8 +136,9 @@ ReplanOutcome replanOnSnapshot(std::shared_ptr<const PlannerRegistry> registry, 
   };
   grow(request.goal);
   for (const Vec3& p : request.target) grow(p);
-  bounds.min -= Vec3::Constant(config.bounds_margin_m);
-  bounds.max += Vec3::Constant(config.bounds_margin_m);
+  const Vec3 margin(config.bounds_margin_m, config.bounds_margin_m, config.vertical_margin_m);
+  bounds.min -= margin;
+  bounds.max += margin;
   bounds.min.z() = std::max(bounds.min.z(),
                             std::min(config.min_altitude_m, std::min(request.start.z(), request.goal.z())));
   bounds.max.z() = std::min(bounds.max.z(),

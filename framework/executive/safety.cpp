@@ -72,6 +72,31 @@ std::optional<Vec3> escapeTarget(const Vec3& p, const ObstacleQuery* mapped, con
   return Vec3(p + dir.normalized());
 }
 
+std::optional<Vec3> chooseEscape(const Vec3& p, const ObstacleQuery* mapped, const std::deque<Vec3>& flown,
+                                 const RobotBody& body) {
+  const std::optional<Vec3> first = escapeTarget(p, mapped, flown);
+  if (!mapped) return first;
+  const double here = mapped->clearance(p, body);
+  auto acceptable = [&](const Vec3& q) {
+    return q.allFinite() && (mapped->isSegmentFree(p, q, body) || mapped->clearance(q, body) > here + 0.05);
+  };
+  if (first && acceptable(*first)) return first;
+  std::optional<Vec3> best;
+  double best_clearance = -std::numeric_limits<double>::infinity();
+  for (int e = 0; e <= 1; ++e)
+    for (int k = 0; k < (e == 0 ? 16 : 8); ++k) {
+      const double az = k * 2.0 * M_PI / (e == 0 ? 16 : 8), el = e * M_PI / 4.0;
+      const Vec3 q = p + Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      if (!acceptable(q)) continue;
+      const double c = mapped->clearance(q, body);
+      if (c > best_clearance) {
+        best_clearance = c;
+        best = q;
+      }
+    }
+  return best;
+}
+
 bool closingIn(double last_clearance_m, double clearance_m, double dt_s, double own_speed_mps,
                double time_to_contact_s) {
   if (!(dt_s > 0.0) || !std::isfinite(last_clearance_m) || !std::isfinite(clearance_m) ||

@@ -133,9 +133,18 @@ Decision step(const FsmMemory& memory, const CycleInputs& in, const ExecutiveCon
     if (draft.state() != ExecState::EmergencyStop)
       draft.enter(ExecState::EmergencyStop,
                   "obstacle " + std::to_string(in.clearance_m) + " m from the body");
+    if (!draft.d.next.escaping) draft.d.next.escaping_since_s = in.now_s;
     draft.d.next.escaping = true;
   }
   if (draft.d.next.escaping) {
+    if (draft.d.next.escaping_since_s == -1e300) draft.d.next.escaping_since_s = in.now_s;
+    // An escape that cannot clear (boxed in, every way blocked) ends the mission instead of
+    // hovering next to the obstacle until the mission timeout.
+    if (!clearAgain(in, config) && in.now_s - draft.d.next.escaping_since_s > config.escape_timeout_s) {
+      draft.finish(ExecState::Failed, "the fail-safe escape did not clear the obstacle within " +
+                                          std::to_string(config.escape_timeout_s) + " s: hovering");
+      return draft.done(Command::Hold);
+    }
     if (!clearAgain(in, config))
       return draft.done(in.has_odometry && in.verdict != WatchdogVerdict::StaleOdometry ? Command::Escape
                                                                                         : Command::Hold);

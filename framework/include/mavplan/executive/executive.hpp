@@ -47,6 +47,7 @@ struct ExecutiveConfig {
   double keep_flying_min_distance_m = 2.5;
   double fail_safe_distance_m = 0.2;  // mapped obstacle closer than this to the body: stop (< safety margin)
   double escape_speed_mps = 0.5;      // then back away from it at this speed until clear
+  double escape_timeout_s = 30.0;     // an escape not clear after this long fails the mission (hover)
   // Speed toward the nearest mapped obstacle is capped so the vehicle could stop, braking at
   // this deceleration, before it is fail_safe_distance_m away (0: no cap). Below the
   // controller's limit: the vehicle's response lags its commands.
@@ -132,6 +133,12 @@ struct ReplanRecord {
   double planner_time_ms = std::numeric_limits<double>::quiet_NaN();
 };
 
+// One estimator cycle: when (clock) and how long its work took (wall, waiting excluded).
+struct CycleSample {
+  double t_s = 0.0;
+  float wall_ms = 0.0f;
+};
+
 struct ExecutiveResult {
   ExecState final_state = ExecState::Idle;
   std::string reason;  // why it ended
@@ -140,6 +147,7 @@ struct ExecutiveResult {
   std::vector<TrajectorySample> trajectory;
   std::vector<CommandSample> commands;
   std::vector<ReplanRecord> replans;
+  std::vector<CycleSample> cycles;      // every estimator cycle (20 Hz: 72,000 an hour)
   double takeoff_s = 0.0, end_s = 0.0;  // clock
   std::size_t clouds = 0;
   std::size_t planner_failures = 0;

@@ -48,6 +48,13 @@ double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& m
 // `flown`: recent positions, oldest first.
 std::optional<Vec3> escapeTarget(const Vec3& p, const ObstacleQuery* mapped, const std::deque<Vec3>& flown);
 
+// The escape actually flown: escapeTarget's point if the way there is free for `body` (or at
+// least ends further from the obstacles: a vehicle already touching one has no free segment),
+// else the best of 1 m steps in 16 horizontal and 8 upward directions by clearance at the end
+// (never down: the ground is not in the map). None when no step is free or improves: hold.
+std::optional<Vec3> chooseEscape(const Vec3& p, const ObstacleQuery* mapped, const std::deque<Vec3>& flown,
+                                 const RobotBody& body);
+
 // A mapped obstacle closing in faster than the vehicle's own speed explains (a mover the
 // tracker missed), due to touch within time_to_contact_s: clearance went from
 // last_clearance_m (dt_s ago) to clearance_m.

@@ -31,7 +31,8 @@ struct FsmMemory {
   double retry_at_s = -1e300;       // no new replan request before this (clock)
   double backoff_until_s = -1e300;  // backing off along the flown path until this (clock)
   int consecutive_failures = 0;
-  double stale_since_s = -1e300;  // odometry or clouds stale since then (-1e300: not stale)
+  double stale_since_s = -1e300;     // odometry or clouds stale since then (-1e300: not stale)
+  double escaping_since_s = -1e300;  // the fail-safe escape began then
 };
 
 struct ReplanAnswer {
