@@ -53,6 +53,14 @@ std::shared_ptr<const PlannerRegistry> misbehavingRegistry() {
   return registry;
 }
 
+// The slow planner's abandoned thread returns after 3 s: wait for it, so it never outlives the
+// test process (exiting under a running plugin is what the CLI's std::_Exit avoids).
+void waitForAbandonedCalls() {
+  for (int i = 0; i < 1000 && mavplan::abandonedCalls() > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(mavplan::abandonedCalls(), 0);
+}
+
 ReplanRequest acrossTheWall() {
   ReplanRequest r;
   r.id = 1;
@@ -161,6 +169,7 @@ TEST(SolveChecksThePlanner, APlannerIgnoringItsTerminationConditionIsStoppedAtTh
   } catch (const mavplan::Error& e) {
     EXPECT_CONTAINS(std::string(e.what()), "planner Slow did not return within its hard deadline (0.60 s");
   }
+  waitForAbandonedCalls();
 }
 
 // ------------------------------------------------------------------ replanner: fallback, quarantine
@@ -209,6 +218,7 @@ TEST(ReplannerDefences, ALatePlannerIsAbandonedAtItsDeadlineAndNotAskedAgain) {
       replanOnSnapshot(misbehavingRegistry(), rc, acrossTheWall(), world, &quarantine);
   EXPECT_FALSE(second.solved);
   EXPECT_CONTAINS(second.message, "planner Slow skipped: it missed its hard deadline earlier");
+  waitForAbandonedCalls();
 }
 
 // ------------------------------------------------------------------ the executive flies on
@@ -251,6 +261,7 @@ TEST(ExecutiveDefences, AMissionWhosePlannerAlwaysReturnsGarbageFliesOnTheFallba
     std::size_t sent = 0;
     for (const CommandSample& c : result.commands) sent += c.t_s >= conflict_s && c.t_s <= replan_s;
     EXPECT_GE(sent, 0.5 * 15.0 * (replan_s - conflict_s));
+    waitForAbandonedCalls();
   }
 }
 

@@ -184,9 +184,12 @@ ReplanOutcome replanOnSnapshot(std::shared_ptr<const PlannerRegistry> registry, 
     // one cannot solve within its share; its time adds to the planner time.
     const double first_s = out.planner_time_s;
     const std::string first_message = out.message;
-    const double fallback_s = config.primary_time_limit_s > 0.0
-                                  ? std::max(config.time_limit_s - first_s, 0.001)
-                                  : config.time_limit_s;
+    // At least its own share: a primary abandoned at its hard deadline has used more than its
+    // limit, and must not leave the fallback nothing.
+    const double fallback_s =
+        config.primary_time_limit_s > 0.0
+            ? std::max({config.time_limit_s - first_s, config.time_limit_s - primary_s, 0.001})
+            : config.time_limit_s;
     out = planGuarded(registry, config.fallback_planner_id, fallback_s, request, start, request.goal, bounds,
                       body, snapshot, quarantine);
     out.planner_time_s += first_s;
