@@ -130,11 +130,15 @@ add_dependencies(test_fly mavplan mavplan_drone_sim mavplan_map_rtree mavplan_om
 if(MAVPLAN_ROS)
   mavplan_test(test_ros_codec test_ros_codec.cpp)
   target_link_libraries(test_ros_codec PRIVATE mavplan_ros_common)
-  target_sources(test_ros_codec PRIVATE ${PROJECT_SOURCE_DIR}/plugins/drone_ros/src/ros_drone_config.cpp)
+  target_sources(test_ros_codec PRIVATE ${PROJECT_SOURCE_DIR}/plugins/drone_ros/src/ros_drone_config.cpp
+    ${PROJECT_SOURCE_DIR}/plugins/drone_ros/src/viz.cpp)
   mavplan_test(test_ros_replay test_ros_replay.cpp)
   target_link_libraries(test_ros_replay PRIVATE mavplan_ros_common mavplan_perception mavplan_rosbag
     nlohmann_json::nlohmann_json)
   add_dependencies(test_ros_replay mavplan_ros mavplan_map_rtree)
+  mavplan_test(test_ros_dji_bridge test_ros_dji_bridge.cpp)
+  target_link_libraries(test_ros_dji_bridge PRIVATE mavplan_ros_common mavplan_dji_srv_headers)
+  add_dependencies(test_ros_dji_bridge mavplan_dji_srv mavplan_ros)
   mavplan_test(test_ros_flight test_ros_flight.cpp)
   target_link_libraries(test_ros_flight PRIVATE mavplan_ros_common nlohmann_json::nlohmann_json)
   add_dependencies(test_ros_flight mavplan mavplan_ros mavplan_drone_ros mavplan_map_rtree mavplan_ompl_planners

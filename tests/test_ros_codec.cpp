@@ -1,8 +1,10 @@
 // ROS 1 messages <-> mavplan types (plugins/drone_ros/src): PointCloud2 in any float32 x/y/z
-// layout, the malformed ones refused with the reason; odometry checked; commands per preset.
+// layout, the malformed ones refused with the reason; odometry checked; commands per preset;
+// the visualisation markers pass RViz's own checks.
 #include "cloud_codec.hpp"
 #include "conversions.hpp"
 #include "ros_drone_config.hpp"
+#include "viz.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +12,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <set>
 
 namespace {
 
@@ -173,12 +176,67 @@ TEST(RosDroneConfig, PresetsFillInNamesAndEveryNameCanBeOverridden) {
   const RosDroneConfig dji = config("preset: dji");
   EXPECT_EQ(dji.command_topic, "/dji_sdk/flight_control_setpoint_generic");
   EXPECT_EQ(dji.command_type, CommandType::DjiJoy);
+  EXPECT_FALSE(dji.odom_twist_in_body);            // mavplan_ros dji-bridge publishes it in the world frame
+  EXPECT_EQ(dji.arm_service, "/mavplan/dji/arm");  // the bridge's services
+  EXPECT_EQ(dji.takeoff_service, "/mavplan/dji/takeoff");
+  EXPECT_EQ(dji.land_service, "/mavplan/dji/land");
+  EXPECT_EQ(dji.emergency_service, "/mavplan/dji/emergency");
   const RosDroneConfig plain = config("{odom_topic: /my/odom, command_type: twist}");
   EXPECT_EQ(plain.odom_topic, "/my/odom");
   EXPECT_EQ(plain.cloud_topic, "/mavplan/points");
   EXPECT_EQ(plain.command_type, CommandType::Twist);
   EXPECT_THROW(config("preset: px4"), ConfigError);
   EXPECT_THROW(config("command_rate_hz: 1"), ConfigError);  // PX4 OFFBOARD needs > 2 Hz
+}
+
+// What RViz's rviz::checkMarkerMsg / checkMarkerArrayMsg flag on a display (Noetic's
+// marker_utils): a scale with a 0, a colour of alpha 0, a quaternion not of norm 1, non-finite
+// values, an ARROW with other than 0 or 2 points, an (ns, id) added twice, and a DELETEALL after
+// markers were added. Returns what is wrong, empty when RViz would show the display as OK.
+std::string rvizComplaints(const visualization_msgs::MarkerArray& a) {
+  std::string out;
+  std::set<std::pair<std::string, int>> added;
+  for (const visualization_msgs::Marker& m : a.markers) {
+    const std::string who = m.ns + "/" + std::to_string(m.id) + ": ";
+    if (m.action == visualization_msgs::Marker::DELETEALL && !added.empty())
+      out += who + "DELETEALL after markers were added; ";
+    if (m.action == visualization_msgs::Marker::ADD && !added.insert({m.ns, m.id}).second)
+      out += who + "added twice; ";
+    if (!(m.scale.x > 0 && m.scale.y > 0 && m.scale.z > 0)) out += who + "scale has a 0; ";
+    if (!(m.color.a > 0)) out += who + "alpha 0; ";
+    const auto& q = m.pose.orientation;
+    const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    if (!(std::abs(norm - 1.0) < 1e-3)) out += who + "quaternion norm " + std::to_string(norm) + "; ";
+    for (const auto& p : m.points)
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        out += who + "non-finite point; ";
+    if (m.type == visualization_msgs::Marker::ARROW && m.action == visualization_msgs::Marker::ADD &&
+        m.points.size() != 0 && m.points.size() != 2)
+      out += who + "arrow with " + std::to_string(m.points.size()) + " points; ";
+    if (m.type == visualization_msgs::Marker::CUBE_LIST && m.points.empty()) out += who + "no points; ";
+  }
+  return out;
+}
+
+TEST(RosViz, MarkersPassRVizsChecksEvenForAOneCellStillOrFlatMover) {
+  FlightView v;
+  v.map_resolution_m = 0.2;
+  v.map_points = {Vec3(1, 2, 3), Vec3(4, 5, 6)};
+  v.prediction_s = 2.0;
+  v.movers = {{Vec3(1, 1, 1), Vec3(1, 0, 0), 0.5, 0.0, 2.0},    // an ordinary walker
+              {Vec3(3, 3, 1), Vec3(0, 0, 0), 0.0, 1.0, 1.0},    // seen in one cell, still, flat
+              {Vec3(5, 5, 1), Vec3(0, 2, 0), 1e-9, 0.5, 0.6}};  // a sliver
+  const ros::Time stamp(10.0);
+  const visualization_msgs::MarkerArray movers = moverMarkers(v, "world", stamp);
+  ASSERT_EQ(movers.markers.size(), 1u + 2 * v.movers.size());  // DELETEALL, then body + arrow each
+  EXPECT_EQ(rvizComplaints(movers), "");
+  EXPECT_EQ(rvizComplaints(mapMarkers(v, "world", stamp)), "");
+  // The checker itself finds what the old markers had: a 0-radius body and a clear of alpha 0.
+  visualization_msgs::MarkerArray broken = movers;
+  broken.markers[1].scale.x = 0;
+  broken.markers[0].color.a = 0;
+  EXPECT_NE(rvizComplaints(broken).find("movers/0: scale has a 0"), std::string::npos);
+  EXPECT_NE(rvizComplaints(broken).find("alpha 0"), std::string::npos);
 }
 
 }  // namespace

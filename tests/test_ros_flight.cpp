@@ -1,7 +1,8 @@
 // The whole loop over a real roscore (started by each test on its own port): the simulator as
 // a ROS node (mavplan_ros sim-node) <-> `mavplan fly` with mavplan::RosDrone. Forest_moving to
 // the goal with 0 collisions and the command topic at 15 Hz; an odometry dropout mid-flight
-// hovers within one command period and the flight resumes; no master is a clear exit-2 error.
+// hovers within one command period and the flight resumes, and so does a scan dropout, as the
+// vehicle sees it on the wire; no master and a malformed sim-node option are clear exit-2 errors.
 #include "ros_fixture.hpp"
 #include "ros_node.hpp"
 #include "test_helpers.hpp"
@@ -10,6 +11,7 @@
 #include <nav_msgs/Path.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <nlohmann/json.hpp>
@@ -65,7 +67,8 @@ std::vector<std::vector<double>> readCsv(const std::string& path, std::size_t co
   return rows;
 }
 
-Child simNode(const std::string& dir, const std::vector<std::string>& sets = {}) {
+Child simNode(const std::string& dir, const std::vector<std::string>& sets = {},
+              const std::vector<std::string>& extra = {}) {
   std::vector<std::string> argv{std::string(MAVPLAN_BINARY_DIR) + "/bin/mavplan_ros",
                                 "sim-node",
                                 std::string(MAVPLAN_SOURCE_DIR) + "/config/sim_worlds/forest_moving.yaml",
@@ -74,6 +77,7 @@ Child simNode(const std::string& dir, const std::vector<std::string>& sets = {})
                                 "--out",
                                 dir};
   for (const std::string& s : sets) argv.insert(argv.end(), {"--set", s});
+  argv.insert(argv.end(), extra.begin(), extra.end());
   return Child(argv, dir + "/sim_node.log");
 }
 
@@ -82,26 +86,44 @@ std::string flyArgs(const std::string& dir) {
          dir + "/fly";
 }
 
-// Receipt times (steady clock) of the commands on /mavplan/cmd_vel, and what the visualisation
-// topics carried.
+double steadyNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The vehicle's side of the wire: receipt times (steady clock) of the commands on
+// /mavplan/cmd_vel and whether each was a hover (zero velocity and yaw rate), of the scans on
+// /mavplan/points when asked, and what the visualisation topics carried.
 struct CommandListener {
   std::mutex mutex;
   std::vector<double> times_s;
+  std::vector<double> stamps_s;  // the commands' header stamps (ROS time: /clock under sim time)
+  std::vector<bool> hover;
+  std::vector<double> cloud_times_s;
+  std::vector<double> cloud_stamps_s;  // their header stamps (ROS time)
   std::size_t online_paths = 0, projected_paths = 0, map_markers = 0, map_cubes = 0;
-  ros::Subscriber sub, online_sub, projected_sub, map_sub;
+  ros::Subscriber sub, online_sub, projected_sub, map_sub, cloud_sub;
   std::unique_ptr<ros::AsyncSpinner> spinner;
   ros::CallbackQueue queue;
   std::unique_ptr<ros::NodeHandle> nh;
-  CommandListener() {
+  explicit CommandListener(bool clouds = false) {
     mavplan::ros1::ensureRosNode("mavplan_test_listener", 10.0);
     nh = std::make_unique<ros::NodeHandle>();
     nh->setCallbackQueue(&queue);
     sub = nh->subscribe<geometry_msgs::TwistStamped>(
-        "/mavplan/cmd_vel", 100, [this](const geometry_msgs::TwistStamped::ConstPtr&) {
+        "/mavplan/cmd_vel", 100, [this](const geometry_msgs::TwistStamped::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(mutex);
-          times_s.push_back(
-              std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
+          times_s.push_back(steadyNow());
+          stamps_s.push_back(m->header.stamp.toSec());
+          hover.push_back(m->twist.linear.x == 0 && m->twist.linear.y == 0 && m->twist.linear.z == 0 &&
+                          m->twist.angular.z == 0);
         });
+    if (clouds)
+      cloud_sub = nh->subscribe<sensor_msgs::PointCloud2>(
+          "/mavplan/points", 2, [this](const sensor_msgs::PointCloud2::ConstPtr& m) {
+            std::lock_guard<std::mutex> lock(mutex);
+            cloud_times_s.push_back(steadyNow());
+            cloud_stamps_s.push_back(m->header.stamp.toSec());
+          });
     online_sub =
         nh->subscribe<nav_msgs::Path>("/mavplan/viz/online", 10, [this](const nav_msgs::Path::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(mutex);
@@ -123,7 +145,7 @@ struct CommandListener {
   }
   ~CommandListener() {
     spinner->stop();
-    for (ros::Subscriber* s : {&sub, &online_sub, &projected_sub, &map_sub}) s->shutdown();
+    for (ros::Subscriber* s : {&sub, &online_sub, &projected_sub, &map_sub, &cloud_sub}) s->shutdown();
   }
 };
 
@@ -221,7 +243,136 @@ TEST(RosFlight, AnOdometryDropoutOverRosHoversWithinOneCommandPeriodAndResumes) 
   // odometry_s (0.5 s) after the last sample, then within one command period (3 allowed on a
   // loaded machine; the measured figure is printed above).
   EXPECT_LE(*hover_s, 0.5 + (kOutcomeChecked ? 3.0 / 15.0 : 1.0));  // sanitized: as test_faults.cpp
-  if (kOutcomeChecked) EXPECT_TRUE(resumed);
+  if (kOutcomeChecked) {
+    EXPECT_TRUE(resumed);
+  }
+}
+
+TEST(RosFlight, AScanDropoutOverRosHoversWithinOneCommandPeriodAndResumes) {
+  RosMaster master;
+  ASSERT_TRUE(master.waitUp()) << "roscore did not come up";
+  const std::string dir = outDir("cloud_dropout");
+  // 12 s of simulated time is mid-flight (take-off ends near 4 s); forest_moving_ros.yaml's
+  // timeouts.clouds_s is 1.5 s.
+  Child sim = simNode(dir, {"fault_cloud_dropout_at_s=12", "fault_cloud_dropout_s=3"});
+  CommandListener listener(true);
+  const auto fly = runCli(flyArgs(dir));
+  EXPECT_EQ(sim.stop(10.0), 0);
+  const nlohmann::json summary = readJson(dir + "/fly/summary.json");
+  const nlohmann::json truth = readJson(dir + "/sim_summary.json");
+  ASSERT_TRUE(summary.is_object()) << fly.all();
+  if (kOutcomeChecked) {
+    EXPECT_TRUE(summary["reached_goal"].get<bool>()) << summary.dump(2);
+    EXPECT_EQ(truth["collisions"].get<int>(), 0) << truth.dump(2);
+  }
+  // The dropout as the wire carried it: the longest pause between scans, and the last scan's
+  // stamp on the flight record's clock (RosDrone reports the ROS time at which it reads 0).
+  std::lock_guard<std::mutex> lock(listener.mutex);
+  const std::vector<double>& clouds = listener.cloud_times_s;
+  std::size_t last = 0;
+  for (std::size_t i = 1; i < clouds.size(); ++i)
+    if (clouds[i] - clouds[i - 1] > clouds[last + 1] - clouds[last]) last = i - 1;
+  ASSERT_GT(clouds.size(), 10u);
+  const double gap = clouds[last + 1] - clouds[last];
+  ASSERT_GT(gap, 2.5) << "no dropout seen in " << clouds.size() << " scans";
+  const double origin_s = 1e-9 * summary["drone_counters"]["clock_origin_ros_ns"].get<double>();
+  const double last_scan_s = listener.cloud_stamps_s[last] - origin_s;
+  // commands.csv: t_s, vx, vy, vz, yaw_rate, state, hold: the executive's hold, as in process.
+  std::ifstream f(dir + "/fly/commands.csv");
+  std::string line;
+  std::getline(f, line);
+  std::optional<double> hover_s;
+  bool resumed = false;
+  while (std::getline(f, line)) {
+    const double t_s = std::atof(line.c_str());
+    const bool hold = line.back() == '1';
+    if (t_s < last_scan_s) continue;
+    if (!hover_s && hold) hover_s = t_s - last_scan_s;
+    if (hover_s && t_s > last_scan_s + gap + 1.0 && !hold) resumed = true;
+  }
+  ASSERT_TRUE(hover_s) << "never hovered";
+  // And the vehicle's side: the stream brakes to zero velocity and moves again.
+  std::optional<double> stopped_s;
+  bool moving_again = false;
+  for (std::size_t i = 0; i < listener.times_s.size(); ++i) {
+    if (listener.times_s[i] < clouds[last]) continue;
+    if (!stopped_s && listener.hover[i]) stopped_s = listener.times_s[i] - clouds[last];
+    if (stopped_s && listener.times_s[i] > clouds[last] + gap + 1.0 && !listener.hover[i])
+      moving_again = true;
+  }
+  std::cout << "ROSFIGURES|scan gap " << gap << " s|hover " << *hover_s << " s after the last scan|stopped "
+            << (stopped_s ? *stopped_s : -1.0) << " s after it on the wire\n";
+  // clouds_s (1.5 s) after the last scan, then within one command period (3 allowed on a loaded
+  // machine; the measured figure is printed above).
+  EXPECT_LE(*hover_s, 1.5 + (kOutcomeChecked ? 3.0 / 15.0 : 1.0));
+  EXPECT_GE(*hover_s, 1.5 - 0.1);  // not before the timeout: the hover is the scans' absence
+  EXPECT_TRUE(stopped_s) << "the stream never commanded zero velocity";
+  if (kOutcomeChecked) {
+    EXPECT_TRUE(resumed);
+    EXPECT_TRUE(moving_again);
+  }
+}
+
+TEST(RosFlight, AMalformedSimNodeOptionIsAClearErrorBeforeAnyMaster) {
+  // No master on this port: the options are checked before the node looks for one.
+  const std::string uri = "http://127.0.0.1:" + std::to_string(mavplan::test::freePort());
+  ::setenv("ROS_MASTER_URI", uri.c_str(), 1);
+  const std::string dir = outDir("sim_node_options");
+  for (const auto& [set, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"fault_cloud_dropout_s", "--set fault_cloud_dropout_s: expected KEY=VALUE"},
+           {"=3", "--set =3: expected KEY=VALUE"},
+           {"no_such_param=1", "no_such_param"},
+           {"fault_cloud_dropout_s=-5", "fault_cloud_dropout_s"}}) {
+    Child node = simNode(dir, {set});
+    const int status = node.wait(30.0);
+    std::ifstream log(dir + "/sim_node.log");
+    const std::string text((std::istreambuf_iterator<char>(log)), {});
+    EXPECT_EQ(status, 2) << set << ": " << text;
+    EXPECT_NE(text.find(expected), std::string::npos) << set << ": " << text;
+    EXPECT_EQ(text.find("ROS_MASTER_URI"), std::string::npos) << set << ": " << text;
+  }
+}
+
+double rateHz(const std::vector<double>& t) { return (t.size() - 1) / (t.back() - t.front()); }
+
+TEST(RosFlight, AtTwiceRealTimeOnSimTimeTheFlightKeepsItsRatesInSimulatedSeconds) {
+  RosMaster master;
+  ASSERT_TRUE(master.waitUp()) << "roscore did not come up";
+  // Set before any node starts, as a launch file does; the sim node sets it too.
+  ASSERT_EQ(std::system("/usr/bin/python3 /usr/bin/rosparam set /use_sim_time true"), 0);
+  const std::string dir = outDir("sim_time");
+  Child sim = simNode(dir, {}, {"--speed", "2"});
+  CommandListener listener;
+  const auto wall0 = steadyNow();
+  const auto fly = runCli(flyArgs(dir));
+  const double fly_wall_s = steadyNow() - wall0;
+  EXPECT_EQ(sim.stop(10.0), 0);
+  const nlohmann::json summary = readJson(dir + "/fly/summary.json");
+  const nlohmann::json truth = readJson(dir + "/sim_summary.json");
+  ASSERT_TRUE(summary.is_object()) << fly.all();
+  ASSERT_TRUE(truth.is_object()) << "no sim_summary.json";
+  EXPECT_TRUE(truth["sim_time"].get<bool>());
+  EXPECT_NEAR(truth["simulated_s"].get<double>() / truth["wall_s"].get<double>(), 2.0, 0.05);
+  std::vector<double> wall, stamps;
+  {
+    std::lock_guard<std::mutex> lock(listener.mutex);
+    wall = listener.times_s;
+    stamps = listener.stamps_s;
+  }
+  ASSERT_GT(wall.size(), 100u);
+  std::cout << "ROSFIGURES|flight " << summary["flight_time_s"] << " simulated s in " << fly_wall_s
+            << " wall s|commands " << rateHz(stamps) << " Hz by their stamps, " << rateHz(wall)
+            << " Hz of wall time|sim node " << truth["command_rate_hz"] << " Hz simulated\n";
+  // The flight's record is in simulated seconds: it lasted about twice the wall time it took.
+  EXPECT_GT(summary["flight_time_s"].get<double>(), 1.5 * (fly_wall_s - 8.0)) << fly_wall_s;
+  // The stream is 15 Hz of simulated time (its stamps, and as the simulator received it) and
+  // so about 30 Hz of wall time.
+  EXPECT_NEAR(rateHz(stamps), 15.0, 1.0);
+  EXPECT_NEAR(truth["command_rate_hz"].get<double>(), 15.0, 1.0);
+  if (!kOutcomeChecked) return;
+  EXPECT_NEAR(rateHz(wall), 30.0, 3.0);
+  EXPECT_TRUE(summary["reached_goal"].get<bool>()) << summary.dump(2);
+  EXPECT_EQ(truth["collisions"].get<int>(), 0) << truth.dump(2);
 }
 
 }  // namespace

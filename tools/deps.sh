@@ -16,6 +16,7 @@ PACKAGES=(
   libvisualization-msgs-dev libstd-srvs-dev libtf2-ros-dev libtf2-geometry-msgs-dev librosbag-dev
   libpcl-conversions-dev python3-rosbag
   pluginlib-dev libclass-loader-dev librcpputils-dev   # what rosbag/bag.h includes
+  python3-gencpp python3-genmsg   # dji_sdk service headers for mavplan_ros dji-bridge
 )
 
 missing=()

@@ -2,7 +2,8 @@
 # The ROS 1 demo (docs/ros.md): a roscore of its own, the simulator as a ROS node and
 # `mavplan fly config/missions/forest_moving_ros.yaml` across it; everything is stopped at the
 # end, also on Ctrl-C or a failure. Usage: tools/ros_demo.sh [SEED] [OUT]
-#   PORT=11411 another master port; RECORD=1 also records the flight with rosbag (OUT/flight.bag).
+#   PORT=11411 another master port; RECORD=1 also records the flight with rosbag (OUT/flight.bag);
+#   SPEED=2 runs the simulator at twice real time on /clock (use_sim_time).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seed=${1:-0}
@@ -23,8 +24,11 @@ trap cleanup EXIT
 setsid /usr/bin/python3 /usr/bin/roscore -p "$port" >"$out/roscore.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do /usr/bin/python3 /usr/bin/rostopic list >/dev/null 2>&1 && break; sleep 0.3; done
-setsid build/bin/mavplan_ros sim-node config/sim_worlds/forest_moving.yaml --seed "$seed" --out "$out" \
-  >"$out/sim_node.log" 2>&1 &
+speed=${SPEED:-1}
+# Sim time is the master's parameter, read by each node as it starts: set before any starts.
+if [ "$speed" != 1 ]; then /usr/bin/python3 /usr/bin/rosparam set /use_sim_time true; fi
+setsid build/bin/mavplan_ros sim-node config/sim_worlds/forest_moving.yaml --seed "$seed" --speed "$speed" \
+  --out "$out" >"$out/sim_node.log" 2>&1 &
 pids+=($!)
 if [ "${RECORD:-0}" = 1 ]; then
   setsid /usr/bin/python3 /usr/bin/rosbag record -O "$out/flight.bag" /mavplan/points /mavplan/odom \

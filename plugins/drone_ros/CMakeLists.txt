@@ -37,8 +37,30 @@ mavplan_add_plugin(mavplan_drone_ros
 # Never unloaded: roscpp's threads (XML-RPC, poll, rosout) live to process exit.
 target_link_options(mavplan_drone_ros PRIVATE -Wl,-z,nodelete)
 
-add_executable(mavplan_ros tool/main.cpp tool/sim_node.cpp tool/replay.cpp)
+# DJI Onboard-SDK-ROS 3.8's service types for `mavplan_ros dji-bridge`: the .srv interfaces in
+# dji_sdk/srv, made into C++ headers by Debian's gencpp (ros-message-generation), as catkin
+# would; the DJI package itself is not in Debian.
+find_program(MAVPLAN_GENCPP gen_cpp.py PATHS /usr/lib/gencpp NO_DEFAULT_PATH REQUIRED)
+find_program(MAVPLAN_ROS_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)  # Debian's, with genmsg
+set(MAVPLAN_DJI_GEN ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(MAVPLAN_DJI_HEADERS "")
+foreach(srv SDKControlAuthority DroneTaskControl SetLocalPosRef)
+  set(src ${CMAKE_CURRENT_SOURCE_DIR}/dji_sdk/srv/${srv}.srv)
+  set(out ${MAVPLAN_DJI_GEN}/dji_sdk/${srv}.h)
+  add_custom_command(OUTPUT ${out} ${MAVPLAN_DJI_GEN}/dji_sdk/${srv}Request.h ${MAVPLAN_DJI_GEN}/dji_sdk/${srv}Response.h
+    COMMAND ${MAVPLAN_ROS_PYTHON} ${MAVPLAN_GENCPP} ${src} -p dji_sdk -o ${MAVPLAN_DJI_GEN}/dji_sdk
+            -e /usr/share/gencpp
+    DEPENDS ${src} VERBATIM
+    COMMENT "gencpp dji_sdk/${srv}")
+  list(APPEND MAVPLAN_DJI_HEADERS ${out})
+endforeach()
+add_custom_target(mavplan_dji_srv DEPENDS ${MAVPLAN_DJI_HEADERS})
+add_library(mavplan_dji_srv_headers INTERFACE)  # who links it must also add_dependencies(... mavplan_dji_srv)
+target_include_directories(mavplan_dji_srv_headers SYSTEM INTERFACE ${MAVPLAN_DJI_GEN})
+
+add_executable(mavplan_ros tool/main.cpp tool/sim_node.cpp tool/replay.cpp tool/dji_bridge.cpp)
 target_link_libraries(mavplan_ros PRIVATE mavplan_ros_common mavplan_sim mavplan_perception mavplan_bench
-  mavplan_rosbag CLI11::CLI11 nlohmann_json::nlohmann_json)
+  mavplan_rosbag mavplan_dji_srv_headers CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(mavplan_ros PRIVATE ${PROJECT_SOURCE_DIR}/framework/bench)
+add_dependencies(mavplan_ros mavplan_dji_srv)
 install(TARGETS mavplan_ros RUNTIME DESTINATION ${MAVPLAN_INSTALL_BINDIR})

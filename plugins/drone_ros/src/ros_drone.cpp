@@ -244,17 +244,28 @@ struct RosDrone::Impl {
     count("commands_published");
   }
 
-  // Paced on the steady clock (not the ROS clock): the stream must keep its rate whatever
-  // /clock does.
+  // Paced on the steady clock: a real vehicle needs the stream's rate whatever the ROS clock
+  // does. Under /use_sim_time the vehicle is a simulator that consumes commands in simulated
+  // time, so the stream is paced on /clock instead (15 Hz of simulated time at any speed).
   void publisherLoop() {
+    const bool sim_time = ros::Time::isSimTime();
+    const double period_s = 1.0 / config.command_rate_hz;
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(1.0 / config.command_rate_hz));
+        std::chrono::duration<double>(period_s));
     auto next = std::chrono::steady_clock::now();
+    double next_s = clock->now_s();
     std::unique_lock<std::mutex> lock(mutex);
     while (!stop) {
-      next += period;
-      const auto now = std::chrono::steady_clock::now();
-      if (next < now) next = now + period;  // fell behind: no burst
+      if (sim_time) {
+        next_s += period_s;
+        const double now_s = clock->now_s();
+        if (next_s < now_s) next_s = now_s + period_s;  // fell behind (or /clock jumped): no burst
+        next = clock->wallTimeAt(next_s);
+      } else {
+        next += period;
+        const auto now = std::chrono::steady_clock::now();
+        if (next < now) next = now + period;  // fell behind: no burst
+      }
       if (wake.wait_until(lock, next, [&] { return stop; })) return;
       if (mode == Mode::Silent) continue;
       const VelocityCommand c = commandFor(clock->now_s());
@@ -325,6 +336,9 @@ SensingLimits RosDrone::sensingLimits() const {
 DroneCounters RosDrone::counters() const {
   DroneCounters out;
   for (const auto& [key, value] : impl_->counts) out[key] = value.load();
+  // Not a count: the ROS time (ns) at which the flight record's t_s reads 0, to line the record
+  // up with a bag of the same flight.
+  out["clock_origin_ros_ns"] = impl_->clock->toStamp(0.0).toNSec();
   return out;
 }
 
@@ -338,8 +352,10 @@ void RosDrone::start() {
     d.tf_listener = std::make_unique<tf2_ros::TransformListener>(*d.tf_buffer, *d.nh, true);
   }
   // Small queues: the executive wants the latest cloud and odometry, never a backlog.
+  // Odometry without Nagle: small messages whose age the watchdog judges.
   d.odom_sub = d.nh->subscribe<nav_msgs::Odometry>(
-      d.config.odom_topic, 5, [&d](const nav_msgs::Odometry::ConstPtr& m) { d.onOdometry(m); });
+      d.config.odom_topic, 5, [&d](const nav_msgs::Odometry::ConstPtr& m) { d.onOdometry(m); },
+      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   d.cloud_sub = d.nh->subscribe<sensor_msgs::PointCloud2>(
       d.config.cloud_topic, 2, [&d](const sensor_msgs::PointCloud2::ConstPtr& m) { d.onCloud(m); });
   switch (d.config.command_type) {

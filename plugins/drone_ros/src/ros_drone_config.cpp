@@ -56,18 +56,19 @@ const Preset& presetNamed(const std::string& name) {
                              "",
                              "",
                              ""};
-  // DJI Onboard-SDK-ROS 3.x, as the paper's M600 flew: a bridge owns control authority and
-  // arming; odometry from a node that fuses /dji_sdk/local_position and attitude.
+  // DJI Onboard-SDK-ROS 3.x, as the paper's M600 flew, through `mavplan_ros dji-bridge`: it
+  // fuses /dji_sdk/local_position, attitude and velocity into /dji_sdk/odometry and offers
+  // control authority, take-off, landing and release as Trigger services.
   static const Preset dji{"/velodyne_points",
                           "/dji_sdk/odometry",
                           "/dji_sdk/flight_control_setpoint_generic",
                           "dji_joy",
                           "world",
                           false,
-                          "",
-                          "",
-                          "",
-                          ""};
+                          "/mavplan/dji/arm",
+                          "/mavplan/dji/takeoff",
+                          "/mavplan/dji/land",
+                          "/mavplan/dji/emergency"};
   if (name == "mavros") return mavros;
   if (name == "dji") return dji;
   return plain;

@@ -1,5 +1,7 @@
 #include "viz.hpp"
 
+#include <algorithm>
+
 namespace mavplan::ros1 {
 
 namespace {
@@ -10,6 +12,7 @@ geometry_msgs::Point point(const Vec3& p) {
   q.z = p.z();
   return q;
 }
+constexpr double kMinMoverDiameterM = 0.1;
 std_msgs::ColorRGBA rgba(float r, float g, float b, float a) {
   std_msgs::ColorRGBA c;
   c.r = r;
@@ -61,8 +64,11 @@ visualization_msgs::MarkerArray moverMarkers(const FlightView& v, const std::str
   clear.header.stamp = stamp;
   clear.ns = "movers";
   clear.action = visualization_msgs::Marker::DELETEALL;  // movers come and go
+  // RViz (rviz::checkMarkerMsg) checks every marker of an array, this one too: a scale of 0 is
+  // an error on the display, a colour of alpha 0 a warning.
   clear.pose.orientation.w = 1.0;
-  clear.scale.x = clear.scale.y = clear.scale.z = 1.0;  // RViz checks every marker's scale
+  clear.scale.x = clear.scale.y = clear.scale.z = 1.0;
+  clear.color = rgba(0.84f, 0.15f, 0.16f, 1.0f);
   a.markers.push_back(clear);
   int id = 0;
   for (const FlightView::Mover& mv : v.movers) {
@@ -74,7 +80,9 @@ visualization_msgs::MarkerArray moverMarkers(const FlightView& v, const std::str
     body.action = visualization_msgs::Marker::ADD;
     body.pose.position = point(Vec3(mv.center.x(), mv.center.y(), 0.5 * (mv.z_min + mv.z_max)));
     body.pose.orientation.w = 1.0;
-    body.scale.x = body.scale.y = 2 * mv.radius_m;
+    // A mover seen in one cell has radius 0 (its points' spread from their centroid): drawn as
+    // at least a 0.1 m disc, as RViz refuses a scale of 0.
+    body.scale.x = body.scale.y = std::max(kMinMoverDiameterM, 2 * mv.radius_m);
     body.scale.z = std::max(0.1, mv.z_max - mv.z_min);
     body.color = rgba(0.84f, 0.15f, 0.16f, 0.5f);
     a.markers.push_back(body);

@@ -1,6 +1,8 @@
 // mavplan_ros: the ROS 1 side of mavplan (the core never includes a ROS header):
 //   mavplan_ros sim-node WORLD.yaml          the built-in simulator as a ROS node
 //   mavplan_ros replay BAG --cloud-topic T   perception + a map backend over a bag's clouds
+//   mavplan_ros dji-bridge                   DJI Onboard-SDK-ROS 3.8 <-> RosDrone's dji preset
+#include "dji_bridge.hpp"
 #include "replay.hpp"
 #include "sim_node.hpp"
 
@@ -29,6 +31,10 @@ int main(int argc, char** argv) {
   node->add_option("--duration", sim.duration_s, "end after this many wall seconds (0: on a signal)")
       ->check(CLI::NonNegativeNumber);
   node->add_option("--out", sim.out, "write sim_summary.json (ground truth) here");
+  node->add_option("--speed", sim.speed, "simulated seconds per wall second (not 1: implies --sim-time)")
+      ->check(CLI::Range(0.05, 20.0));
+  node->add_flag("--sim-time", sim.sim_time,
+                 "publish /clock and set /use_sim_time on the master (start this node before mavplan)");
   mavplan::ros1::ReplayOptions replay;
   CLI::App* rp = app.add_subcommand(
       "replay", "Perception + a map backend over every cloud of a bag, timed (no roscore needed)");
@@ -41,6 +47,26 @@ int main(int argc, char** argv) {
   rp->add_option("--perception", replay.perception,
                  "file with a perception: block (default config/perception.yaml)");
   rp->add_option("--out", replay.out, "output directory")->required();
+  mavplan::ros1::DjiBridgeOptions dji;
+  CLI::App* bridge = app.add_subcommand(
+      "dji-bridge", "DJI Onboard-SDK-ROS 3.8 topics and services as RosDrone's dji preset expects them");
+  bridge->add_option("--world-frame", dji.world_frame, "frame of the odometry and TF (DJI's local ENU)");
+  bridge->add_option("--body-frame", dji.body_frame, "the odometry's child frame");
+  bridge->add_option("--odom-topic", dji.odom_topic, "nav_msgs/Odometry out");
+  bridge->add_option("--service-prefix", dji.service_prefix,
+                     "Trigger services PREFIX/{arm,takeoff,land,emergency}");
+  bridge->add_flag("!--no-local-pos-ref", dji.set_local_pos_ref,
+                   "do not call /dji_sdk/set_local_pos_ref at start (already set)");
+  bridge->add_flag("!--no-tf", dji.tf, "do not broadcast world -> body with each odometry");
+  bridge
+      ->add_option("--max-skew", dji.max_skew_s,
+                   "attitude/velocity older than a position by more: skipped (s)")
+      ->check(CLI::Range(0.001, 10.0));
+  bridge
+      ->add_option("--service-timeout", dji.service_timeout_s, "a DJI service not answering in this long (s)")
+      ->check(CLI::Range(0.1, 120.0));
+  bridge->add_option("--duration", dji.duration_s, "end after this many wall seconds (0: on a signal)")
+      ->check(CLI::NonNegativeNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -51,6 +77,7 @@ int main(int argc, char** argv) {
   try {
     if (*node) return mavplan::ros1::runSimNode(sim);
     if (*rp) return mavplan::ros1::runReplay(replay);
+    if (*bridge) return mavplan::ros1::runDjiBridge(dji);
   } catch (const std::exception& e) {
     std::cerr << "mavplan_ros: error: " << e.what() << "\n";
     return 2;

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,11 @@ struct SimNodeOptions {
   double takeoff_altitude_m = 2.0;  // the take-off service's altitude; RosDrone then trims it
   double master_timeout_s = 3.0;
   double duration_s = 0.0;  // > 0: end after this many wall seconds
-  std::string out;          // sim_summary.json here (ground truth)
+  // Simulated seconds per wall second; not 1 implies sim_time.
+  double speed = 1.0;
+  // Publish /clock (simulated time) and set /use_sim_time on the master; stamps in simulated time.
+  bool sim_time = false;
+  std::string out;  // sim_summary.json here (ground truth)
 };
 
 // Runs until SIGINT/SIGTERM/SIGHUP (or duration_s); prints the ground truth as JSON.
