@@ -23,7 +23,13 @@ function(mavplan_test name)
     MAVPLAN_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins"
     MAVPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # PRE_TEST: discover when ctest runs, so sanitizer options set for ctest apply to discovery too.
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${MAVPLAN_TEST_TIMEOUT_S})
+  # MAVPLAN_TEST_LOCK (set by the caller): tests that must not run beside each other.
+  set(lock "")
+  if(MAVPLAN_TEST_LOCK)
+    set(lock RESOURCE_LOCK ${MAVPLAN_TEST_LOCK})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${MAVPLAN_TEST_TIMEOUT_S} ${lock})
 endfunction()
 
 add_subdirectory(plugins)
@@ -48,6 +54,12 @@ add_dependencies(test_cli mavplan)
 # `mavplan bench` end to end; needs ompl_benchmark_statistics (ompl-demos) and python3.
 mavplan_test(test_bench test_bench.cpp)
 add_dependencies(test_bench mavplan test_abort_planner mavplan_ompl_planners mavplan_uniform_sampler)
+# Slurm (framework/bench/slurm): each test brings up a one-node cluster of its own
+# (tools/slurm/local_cluster.sh); one at a time, as they share the machine's cores.
+set(MAVPLAN_TEST_LOCK slurm_cluster)
+mavplan_test(test_slurm test_slurm.cpp)
+unset(MAVPLAN_TEST_LOCK)
+add_dependencies(test_slurm mavplan mavplan_ompl_planners mavplan_drone_sim mavplan_map_rtree)
 mavplan_test(test_bench_mission test_bench_mission.cpp)
 add_dependencies(test_bench_mission mavplan mavplan_drone_sim mavplan_map_rtree mavplan_map_ringbuffer
   mavplan_map_octomap mavplan_ompl_planners)

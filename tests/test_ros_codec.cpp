@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <set>
 
 namespace {
@@ -207,6 +208,10 @@ std::string rvizComplaints(const visualization_msgs::MarkerArray& a) {
     const auto& q = m.pose.orientation;
     const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
     if (!(std::abs(norm - 1.0) < 1e-3)) out += who + "quaternion norm " + std::to_string(norm) + "; ";
+    if (!std::isfinite(m.pose.position.x) || !std::isfinite(m.pose.position.y) ||
+        !std::isfinite(m.pose.position.z) || !std::isfinite(m.scale.x) || !std::isfinite(m.scale.y) ||
+        !std::isfinite(m.scale.z))
+      out += who + "non-finite pose or scale; ";
     for (const auto& p : m.points)
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         out += who + "non-finite point; ";
@@ -218,17 +223,22 @@ std::string rvizComplaints(const visualization_msgs::MarkerArray& a) {
   return out;
 }
 
-TEST(RosViz, MarkersPassRVizsChecksEvenForAOneCellStillOrFlatMover) {
+TEST(RosViz, MarkersPassRVizsChecksEvenForAOneCellStillFlatOrUnboundedMover) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   FlightView v;
   v.map_resolution_m = 0.2;
   v.map_points = {Vec3(1, 2, 3), Vec3(4, 5, 6)};
   v.prediction_s = 2.0;
-  v.movers = {{Vec3(1, 1, 1), Vec3(1, 0, 0), 0.5, 0.0, 2.0},    // an ordinary walker
-              {Vec3(3, 3, 1), Vec3(0, 0, 0), 0.0, 1.0, 1.0},    // seen in one cell, still, flat
-              {Vec3(5, 5, 1), Vec3(0, 2, 0), 1e-9, 0.5, 0.6}};  // a sliver
+  v.movers = {{Vec3(1, 1, 1), Vec3(1, 0, 0), 0.5, 0.0, 2.0},      // an ordinary walker
+              {Vec3(3, 3, 1), Vec3(0, 0, 0), 0.0, 1.0, 1.0},      // seen in one cell, still, flat
+              {Vec3(5, 5, 1), Vec3(0, 2, 0), 1e-9, 0.5, 0.6},     // a sliver
+              {Vec3(7, 7, 1), Vec3(1, 1, 0), 0.4, -kInf, kInf},   // cut by the lidar's view: unbounded
+              {Vec3(9, 9, 1), Vec3(kNaN, 0, 0), 0.4, 0.0, 2.0}};  // no velocity estimate
   const ros::Time stamp(10.0);
   const visualization_msgs::MarkerArray movers = moverMarkers(v, "world", stamp);
-  ASSERT_EQ(movers.markers.size(), 1u + 2 * v.movers.size());  // DELETEALL, then body + arrow each
+  // DELETEALL, then body + arrow each but the last (a body only: nothing to predict with).
+  ASSERT_EQ(movers.markers.size(), 2u * v.movers.size());
   EXPECT_EQ(rvizComplaints(movers), "");
   EXPECT_EQ(rvizComplaints(mapMarkers(v, "world", stamp)), "");
   // The checker itself finds what the old markers had: a 0-radius body and a clear of alpha 0.
@@ -237,6 +247,8 @@ TEST(RosViz, MarkersPassRVizsChecksEvenForAOneCellStillOrFlatMover) {
   broken.markers[0].color.a = 0;
   EXPECT_NE(rvizComplaints(broken).find("movers/0: scale has a 0"), std::string::npos);
   EXPECT_NE(rvizComplaints(broken).find("alpha 0"), std::string::npos);
+  broken.markers[3].pose.position.z = kNaN;  // as an unbounded mover's body was drawn: 0.5 (-inf + inf)
+  EXPECT_NE(rvizComplaints(broken).find("movers/2: non-finite pose or scale"), std::string::npos);
 }
 
 }  // namespace

@@ -67,6 +67,28 @@ std::vector<std::vector<double>> readCsv(const std::string& path, std::size_t co
   return rows;
 }
 
+// From the flight record's commands.csv (t_s, vx, vy, vz, yaw_rate, state, hold; state is text,
+// so t and hold are read apart): the first hold at or after `from_s`, from it, and whether the
+// flight moved on (no hold) after the gap of `gap_s` plus a second.
+struct Hold {
+  std::optional<double> after_s;
+  bool resumed = false;
+};
+Hold holdAfter(const std::string& commands_csv, double from_s, double gap_s) {
+  std::ifstream f(commands_csv);
+  std::string line;
+  std::getline(f, line);
+  Hold h;
+  while (std::getline(f, line)) {
+    const double t_s = std::atof(line.c_str());
+    const bool hold = line.back() == '1';
+    if (t_s < from_s) continue;
+    if (!h.after_s && hold) h.after_s = t_s - from_s;
+    if (h.after_s && t_s > from_s + gap_s + 1.0 && !hold) h.resumed = true;
+  }
+  return h;
+}
+
 Child simNode(const std::string& dir, const std::vector<std::string>& sets = {},
               const std::vector<std::string>& extra = {}) {
   std::vector<std::string> argv{std::string(MAVPLAN_BINARY_DIR) + "/bin/mavplan_ros",
@@ -225,19 +247,7 @@ TEST(RosFlight, AnOdometryDropoutOverRosHoversWithinOneCommandPeriodAndResumes) 
       gap_start = trajectory[i - 1][0];
     }
   ASSERT_GT(gap, 1.5) << "no dropout seen";
-  // commands.csv: t_s, vx, vy, vz, yaw_rate, state, hold (state is text: read t and hold apart).
-  std::ifstream f(dir + "/fly/commands.csv");
-  std::string line;
-  std::getline(f, line);
-  std::optional<double> hover_s;
-  bool resumed = false;
-  while (std::getline(f, line)) {
-    const double t_s = std::atof(line.c_str());
-    const bool hold = line.back() == '1';
-    if (t_s < gap_start) continue;
-    if (!hover_s && hold) hover_s = t_s - gap_start;
-    if (hover_s && t_s > gap_start + gap + 1.0 && !hold) resumed = true;
-  }
+  const auto [hover_s, resumed] = holdAfter(dir + "/fly/commands.csv", gap_start, gap);
   ASSERT_TRUE(hover_s) << "never hovered";
   std::cout << "ROSFIGURES|odometry gap " << gap << " s|hover " << *hover_s << " s after the last sample\n";
   // odometry_s (0.5 s) after the last sample, then within one command period (3 allowed on a
@@ -277,19 +287,7 @@ TEST(RosFlight, AScanDropoutOverRosHoversWithinOneCommandPeriodAndResumes) {
   ASSERT_GT(gap, 2.5) << "no dropout seen in " << clouds.size() << " scans";
   const double origin_s = 1e-9 * summary["drone_counters"]["clock_origin_ros_ns"].get<double>();
   const double last_scan_s = listener.cloud_stamps_s[last] - origin_s;
-  // commands.csv: t_s, vx, vy, vz, yaw_rate, state, hold: the executive's hold, as in process.
-  std::ifstream f(dir + "/fly/commands.csv");
-  std::string line;
-  std::getline(f, line);
-  std::optional<double> hover_s;
-  bool resumed = false;
-  while (std::getline(f, line)) {
-    const double t_s = std::atof(line.c_str());
-    const bool hold = line.back() == '1';
-    if (t_s < last_scan_s) continue;
-    if (!hover_s && hold) hover_s = t_s - last_scan_s;
-    if (hover_s && t_s > last_scan_s + gap + 1.0 && !hold) resumed = true;
-  }
+  const auto [hover_s, resumed] = holdAfter(dir + "/fly/commands.csv", last_scan_s, gap);  // as in process
   ASSERT_TRUE(hover_s) << "never hovered";
   // And the vehicle's side: the stream brakes to zero velocity and moves again.
   std::optional<double> stopped_s;

@@ -17,6 +17,7 @@ PACKAGES=(
   libpcl-conversions-dev python3-rosbag
   pluginlib-dev libclass-loader-dev librcpputils-dev   # what rosbag/bag.h includes
   python3-gencpp python3-genmsg   # dji_sdk service headers for mavplan_ros dji-bridge
+  slurm-wlm munge   # mavplan bench --slurm: tools/slurm/local_cluster.sh and tests/test_slurm.cpp
 )
 
 missing=()

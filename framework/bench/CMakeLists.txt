@@ -20,6 +20,10 @@ add_library(mavplan_bench STATIC
   mission/kind.cpp
   mission/sweep.cpp
   mission/output.cpp
+  slurm/shell.cpp
+  slurm/submission.cpp
+  slurm/submit.cpp
+  slurm/collect.cpp
 )
 target_include_directories(mavplan_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mavplan_bench

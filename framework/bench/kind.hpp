@@ -30,8 +30,20 @@ struct ChildOptions {
   std::optional<std::uint64_t> seed;
 };
 
+// What a scheduler needs to know of a sweep before it runs: how many units (the --shard
+// granularity), the most one unit may take, and whether a shard can be resumed.
+struct SweepShape {
+  std::string name;             // the bench's name
+  std::size_t units = 0;        // runs (planning), units (mapping) or flights (mission)
+  double unit_timeout_s = 0.0;  // the longest a unit's process may run before it is killed
+  double unit_memory_mb = 0.0;  // the largest memory_limit_mb of a unit; 0: none set
+  bool resumable = false;       // a shard rerun with --resume keeps its finished units
+};
+
 class BenchKind {
  public:
+  // Loads and checks the bench file as sweep() would, without running anything.
+  virtual SweepShape shape(const SweepOptions& options) const = 0;
   virtual ~BenchKind() = default;
   // Checks the whole file before any unit starts, runs the units, writes the outputs.
   // Returns 0, or 130 when interrupted (finished units are kept in the outputs).

@@ -23,7 +23,8 @@ add_library(mavplan_ros_common STATIC
   src/cloud_codec.cpp
   src/conversions.cpp
   src/ros_clock.cpp
-  src/ros_node.cpp)
+  src/ros_node.cpp
+  src/realtime.cpp)
 target_include_directories(mavplan_ros_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mavplan_ros_common PUBLIC mavplan::framework PkgConfig::MAVPLAN_ROS_LIBS)
 set_target_properties(mavplan_ros_common PROPERTIES

@@ -10,6 +10,14 @@ namespace mavplan::bench {
 namespace {
 class MissionKind final : public BenchKind {
  public:
+  SweepShape shape(const SweepOptions& o) const override {
+    const mission::MissionBenchShape m = mission::missionBenchShape(o.file);
+    SweepShape shape;
+    shape.name = m.name;
+    shape.units = m.flights;
+    shape.unit_timeout_s = m.timeout_s;
+    return shape;  // no --resume: a shard flies all its flights again
+  }
   int sweep(const SweepOptions& o) const override {
     if (o.resume || o.runs > 0 || o.seed)
       throw ConfigError("kind: mission takes --out, --jobs and --shard (seeds are in " + o.file + ")");

@@ -250,6 +250,12 @@ std::string fingerprintOf(const MissionBench& b) {
 
 }  // namespace
 
+MissionBenchShape missionBenchShape(const std::string& bench_file) {
+  std::vector<Flight> flights;
+  const MissionBench b = loadMissionBench(bench_file, flights);
+  return {b.name, flights.size(), b.timeout_s};
+}
+
 int runMissionBench(const std::string& bench_file, const std::string& out_dir, const std::string& command,
                     const MissionBenchOptions& options) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);  // loading a registry checks its planners: quiet

@@ -2,6 +2,7 @@
 // `mavplan bench` kind: mission — missions x seeds x planners x maps, each flight a child
 // `mavplan fly` process; results.csv, summary.md and plots/ from the flights' summary.json.
 // See docs/bench/bench-tool.md ("kind: mission").
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,14 @@ struct MissionBenchOptions {
 // or 130 when interrupted (SIGINT/SIGTERM; finished flights are kept in the outputs).
 int runMissionBench(const std::string& bench_file, const std::string& out_dir, const std::string& command,
                     const MissionBenchOptions& options = {});
+
+// The bench's name, its number of flights and the per-flight timeout_s, from the checked file.
+struct MissionBenchShape {
+  std::string name;
+  std::size_t flights = 0;
+  double timeout_s = 0.0;
+};
+MissionBenchShape missionBenchShape(const std::string& bench_file);
 
 // `mavplan bench merge DIR... --out OUT` for kind: mission directories (their manifest.json
 // says so): the flights' rows (runs/<index>/row.json) united by index and the flights' own

@@ -213,6 +213,22 @@ int runOne(const ChildOptions& o) {
 namespace {
 class PlanningKind final : public BenchKind {
  public:
+  SweepShape shape(const SweepOptions& o) const override {
+    planning::Overrides ov;
+    ov.runs = o.runs;
+    ov.seed = o.seed;
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+    const planning::BenchSpec spec = planning::loadBenchSpec(o.file, ov);
+    SweepShape shape;
+    shape.name = spec.name;
+    shape.units = planning::makeRunList(spec).size();
+    for (const auto& e : spec.experiments) {
+      shape.unit_timeout_s = std::max(shape.unit_timeout_s, e.timeout_s);
+      shape.unit_memory_mb = std::max(shape.unit_memory_mb, e.memory_limit_mb);
+    }
+    shape.resumable = true;
+    return shape;
+  }
   int sweep(const SweepOptions& options) const override { return planning::runPlanning(options); }
   int merge(const std::vector<std::string>& dirs, const std::string& out,
             const std::string& command) const override {

@@ -8,6 +8,7 @@
 
 #include "cloud_codec.hpp"
 #include "conversions.hpp"
+#include "realtime.hpp"
 #include "ros_clock.hpp"
 #include "ros_drone_config.hpp"
 #include "ros_node.hpp"
@@ -248,6 +249,10 @@ struct RosDrone::Impl {
   // does. Under /use_sim_time the vehicle is a simulator that consumes commands in simulated
   // time, so the stream is paced on /clock instead (15 Hz of simulated time at any speed).
   void publisherLoop() {
+    const std::string why = useRealTimePriority(config.command_thread_priority);
+    if (!why.empty())
+      std::cerr << "mavplan: warning: RosDrone: the command stream runs at normal priority (" << why
+                << "): its timing then depends on the machine's load\n";
     const bool sim_time = ros::Time::isSimTime();
     const double period_s = 1.0 / config.command_rate_hz;
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(

@@ -109,6 +109,10 @@ std::vector<ParamSpec> rosDroneParamSpecs() {
       num("command_rate_hz", "15", "Hz", "command publication rate (PX4 OFFBOARD needs > 2 Hz)", 2, 200),
       num("command_timeout_s", "0.5", "s", "an executive command older than this is replaced by hover (zero)",
           0.01, 10),
+      num("command_thread_priority", "20", "",
+          "SCHED_FIFO priority of the command stream's thread (0: normal scheduling; without the privilege: "
+          "normal, with a warning)",
+          0, 99),
       text("arm_service", "",
            "std_srvs/Trigger called by arm() (empty: the preset's; none: arming is the "
            "vehicle side's)"),
@@ -161,6 +165,7 @@ RosDroneConfig readRosDroneConfig(const ParamValues& p) {
   c.tf_timeout_s = p.getDouble("tf_timeout_s");
   c.command_rate_hz = p.getDouble("command_rate_hz");
   c.command_timeout_s = p.getDouble("command_timeout_s");
+  c.command_thread_priority = static_cast<int>(p.getDouble("command_thread_priority"));
   c.arm_service = orDefault(p.getString("arm_service"), preset.arm);
   c.takeoff_service = orDefault(p.getString("takeoff_service"), preset.takeoff);
   c.land_service = orDefault(p.getString("land_service"), preset.land);

@@ -23,6 +23,7 @@ struct RosDroneConfig {
   double tf_timeout_s = 0.1;
   double command_rate_hz = 15.0;
   double command_timeout_s = 0.5;
+  int command_thread_priority = 20;  // SCHED_FIFO; 0: normal scheduling
   std::string arm_service, takeoff_service, land_service, emergency_service;
   double service_timeout_s = 5.0;
   double takeoff_speed_mps = 1.0, land_speed_mps = 0.5;

@@ -1,6 +1,7 @@
 #include "viz.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace mavplan::ros1 {
 
@@ -13,6 +14,7 @@ geometry_msgs::Point point(const Vec3& p) {
   return q;
 }
 constexpr double kMinMoverDiameterM = 0.1;
+constexpr double kUnboundedHeightM = 4.0;
 std_msgs::ColorRGBA rgba(float r, float g, float b, float a) {
   std_msgs::ColorRGBA c;
   c.r = r;
@@ -78,14 +80,20 @@ visualization_msgs::MarkerArray moverMarkers(const FlightView& v, const std::str
     body.id = id++;
     body.type = visualization_msgs::Marker::CYLINDER;
     body.action = visualization_msgs::Marker::ADD;
-    body.pose.position = point(Vec3(mv.center.x(), mv.center.y(), 0.5 * (mv.z_min + mv.z_max)));
+    // A mover cut by the lidar's field of view has an unbounded height (z_min -inf, z_max +inf,
+    // as the executive treats it): drawn from the ground, kUnboundedHeightM above what is known.
+    const double z_lo = std::isfinite(mv.z_min) ? mv.z_min : 0.0;
+    const double z_hi = std::isfinite(mv.z_max) ? mv.z_max : std::max(z_lo, 0.0) + kUnboundedHeightM;
+    body.pose.position = point(Vec3(mv.center.x(), mv.center.y(), 0.5 * (z_lo + z_hi)));
     body.pose.orientation.w = 1.0;
     // A mover seen in one cell has radius 0 (its points' spread from their centroid): drawn as
     // at least a 0.1 m disc, as RViz refuses a scale of 0.
     body.scale.x = body.scale.y = std::max(kMinMoverDiameterM, 2 * mv.radius_m);
-    body.scale.z = std::max(0.1, mv.z_max - mv.z_min);
+    body.scale.z = std::max(0.1, z_hi - z_lo);
     body.color = rgba(0.84f, 0.15f, 0.16f, 0.5f);
+    if (!mv.center.allFinite() || !std::isfinite(mv.radius_m)) continue;  // RViz refuses the whole marker
     a.markers.push_back(body);
+    if (!mv.velocity_mps.allFinite()) continue;  // no prediction to draw
     visualization_msgs::Marker arrow = body;
     arrow.id = id++;
     arrow.type = visualization_msgs::Marker::ARROW;

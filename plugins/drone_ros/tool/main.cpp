@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
   node->add_option("--out", sim.out, "write sim_summary.json (ground truth) here");
   node->add_option("--speed", sim.speed, "simulated seconds per wall second (not 1: implies --sim-time)")
       ->check(CLI::Range(0.05, 20.0));
+  node->add_option(
+          "--rt-priority", sim.rt_priority,
+          "SCHED_FIFO priority of the command receiving threads (0: normal; needs root or CAP_SYS_NICE)")
+      ->check(CLI::Range(0, 99));
   node->add_flag("--sim-time", sim.sim_time,
                  "publish /clock and set /use_sim_time on the master (start this node before mavplan)");
   mavplan::ros1::ReplayOptions replay;

@@ -8,6 +8,7 @@
 #include "sim_node.hpp"
 
 #include "../src/cloud_codec.hpp"
+#include "../src/realtime.hpp"
 #include "../src/ros_node.hpp"
 
 #include <mavplan/config.hpp>
@@ -37,6 +38,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <mutex>
 #include <sstream>
@@ -80,7 +82,14 @@ int runSimNode(const SimNodeOptions& o) {
   const ParamValues params =
       readPluginParams(ConfigNode::parse(yaml.str(), "sim-node options"), sim::simDroneParamSpecs());
   const bool sim_time = o.sim_time || o.speed != 1.0;
+  // roscpp's threads (the poll thread reads the command socket) inherit the scheduling of the
+  // thread that starts the node: real-time for them, then normal again for everything else.
+  const std::string rt_why = useRealTimePriority(o.rt_priority);
   ensureRosNode(o.node_name, o.master_timeout_s);
+  useNormalPriority();
+  if (!rt_why.empty())
+    std::cerr << "mavplan_ros sim-node: warning: commands are received at normal priority (" << rt_why
+              << ")\n";
   // This node is the simulation, so it decides the master's clock: /use_sim_time follows its
   // mode (nodes read it when they start: start this node first). It never reads ros::Time::now()
   // itself, which would wait on the /clock it publishes.
@@ -149,6 +158,9 @@ int runSimNode(const SimNodeOptions& o) {
   ros::Subscriber cmd_sub = command_nh.subscribe<geometry_msgs::TwistStamped>(
       "/mavplan/cmd_vel", 5,
       [&](const geometry_msgs::TwistStamped::ConstPtr& m) {
+        thread_local const bool real_time =
+            useRealTimePriority(o.rt_priority).empty();  // this spinner's thread
+        (void)real_time;
         {
           std::lock_guard<std::mutex> lock(receipts_mutex);
           receipts_s.push_back(sim.clock()->now_s());
@@ -274,6 +286,12 @@ int runSimNode(const SimNodeOptions& o) {
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     std::ofstream(o.out + "/sim_summary.json") << j.dump(2) << "\n";
+    // Every command as received: its receipt on the simulator's clock, its stamp, the latency.
+    std::lock_guard<std::mutex> lock(receipts_mutex);
+    std::ofstream csv(o.out + "/commands_received.csv");
+    csv << "received_s,stamp_s,latency_ms\n" << std::fixed << std::setprecision(6);
+    for (std::size_t i = 0; i < receipts_s.size(); ++i)
+      csv << receipts_s[i] << ',' << command_stamps_s[i] << ',' << command_latency_ms[i] << '\n';
   }
   return 0;
 }

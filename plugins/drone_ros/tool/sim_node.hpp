@@ -18,6 +18,9 @@ struct SimNodeOptions {
   double speed = 1.0;
   // Publish /clock (simulated time) and set /use_sim_time on the master; stamps in simulated time.
   bool sim_time = false;
+  // SCHED_FIFO priority of the threads that receive commands (roscpp's and the command
+  // spinner's); 0: normal scheduling.
+  int rt_priority = 20;
   std::string out;  // sim_summary.json here (ground truth)
 };
 
