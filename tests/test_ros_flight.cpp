@@ -301,8 +301,9 @@ TEST(RosFlight, AScanDropoutOverRosHoversWithinOneCommandPeriodAndResumes) {
   std::cout << "ROSFIGURES|scan gap " << gap << " s|hover " << *hover_s << " s after the last scan|stopped "
             << (stopped_s ? *stopped_s : -1.0) << " s after it on the wire\n";
   // clouds_s (1.5 s) after the last scan, then within one command period (3 allowed on a loaded
-  // machine; the measured figure is printed above).
-  EXPECT_LE(*hover_s, 1.5 + (kOutcomeChecked ? 3.0 / 15.0 : 1.0));
+  // machine; the measured figure is printed above). Sanitized, the simulator node and the
+  // pipeline fall seconds behind (the ASan run's dropout looked 5.6 s long): 2 s allowed.
+  EXPECT_LE(*hover_s, 1.5 + (kOutcomeChecked ? 3.0 / 15.0 : 2.0));
   EXPECT_TRUE(stopped_s) << "the stream never commanded zero velocity";
   if (kOutcomeChecked) {
     // Not before the timeout: the hover is the scans' absence. (Sanitized, the simulator node
