@@ -25,6 +25,8 @@ add_library(mavplan_framework SHARED
   src/registry.cpp
   src/sampler_usage.cpp
   src/svg.cpp
+  src/voxel_collider.cpp
+  src/voxel_export.cpp
   src/world.cpp
   src/world_generator.cpp
 )

@@ -76,6 +76,7 @@ add_dependencies(test_map_conformance mavplan_map_rtree mavplan_map_ringbuffer m
 mavplan_test(test_map_file test_map_file.cpp)
 add_dependencies(test_map_file mavplan_map_rtree)
 mavplan_test(test_voxel_geometry test_voxel_geometry.cpp)
+mavplan_test(test_voxel_collision test_voxel_collision.cpp)
 target_include_directories(test_voxel_geometry PRIVATE ${PROJECT_SOURCE_DIR})
 mavplan_test(test_astar test_astar.cpp)
 add_dependencies(test_astar mavplan_astar)

@@ -159,7 +159,7 @@ TEST_P(MapConformance, AgreesWithFclReferenceAwayFromContact) {
 }
 
 // Stricter, for backends on OctoMap's grid alignment (all current ones; see
-// plugins/map_common/voxel_geometry.hpp): one insert marks exactly the cloud's voxels, so
+// mavplan/voxel_geometry.hpp): one insert marks exactly the cloud's voxels, so
 // isFree and isSegmentFree agree with FCL everywhere except exact ties, and nearestObstacle
 // to within FCL's tolerance. Box sweeps are excluded: both sides are conservative covers.
 TEST_P(MapConformance, ExactOnTheSharedVoxelGrid) {

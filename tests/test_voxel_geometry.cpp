@@ -6,7 +6,7 @@
 
 #include <random>
 
-#include "plugins/map_common/voxel_geometry.hpp"
+#include <mavplan/voxel_geometry.hpp>
 
 using namespace mavplan;
 using namespace mavplan::maps;

@@ -11,6 +11,8 @@
 #include <sys/wait.h>
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <random>
 #include <sstream>
 
 namespace {
@@ -20,6 +22,7 @@ using mavplan::ConfigError;
 using mavplan::FclWorld;
 using mavplan::ForestOptions;
 using mavplan::GeneratedProblem;
+using mavplan::PlanningProblem;
 using mavplan::RobotBody;
 using mavplan::Vec3;
 
@@ -268,5 +271,90 @@ TEST(GenerateCli, BadArgumentsExitTwoWithAMessage) {
     const CliRun run = runCli(args);
     EXPECT_EQ(run.status, 2) << args << "\n" << run.out << run.err;
     EXPECT_CONTAINS(run.err, message);
+  }
+}
+
+// `--format bt`: the primitives rasterised into an OctoMap beside the YAML, which loads into a
+// voxel world that contains every trunk, with a box robot free at its start and goal.
+TEST(GenerateCli, VoxelExportWritesAnOctoMapThatCoversThePrimitives) {
+  const std::string dir = std::string(MAVPLAN_TEST_DATA_DIR) + "/gen_voxels";
+  std::filesystem::create_directories(dir);
+  const std::string yaml = dir + "/f.yaml", bt = dir + "/f.bt";
+  std::remove(bt.c_str());
+  CliRun run = runCli(
+      "generate forest --seed 3 --count 12 --min-gap 1.3 --format bt --robot-box 1 1 0.8 --out " + yaml);
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_CONTAINS(run.err, "occupied voxels");
+  const std::string text = readFile(yaml);
+  EXPECT_CONTAINS(text,
+                  "# Regenerate with: mavplan generate forest --seed 3 --count 12 --min-gap 1.3 --format bt "
+                  "--robot-box 1 1 0.8 --out f.yaml\n");
+  EXPECT_CONTAINS(text, "  octomap: f.bt\n");
+  const PlanningProblem p = mavplan::loadProblem(yaml);
+  ASSERT_EQ(p.robot.shape, RobotBody::Shape::Box);
+  EXPECT_EQ(p.robot.size_m, Vec3(1, 1, 0.8));
+  EXPECT_TRUE(p.world.obstacles->isFree(p.start, p.robot));
+  EXPECT_TRUE(p.world.obstacles->isFree(p.goal, p.robot));
+  ForestOptions f;
+  f.seed = 3;
+  f.count = 12;
+  f.min_gap_m = 1.3;
+  const GeneratedProblem g = mavplan::generateForest(f);
+  FclWorld trunks(0.1);
+  mavplan::addObstacles(trunks, g);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int inside = 0;
+  for (int i = 0; i < 20000; ++i) {  // every point of a trunk lies in an occupied voxel
+    const Vec3 q = g.bounds.min + (g.bounds.max - g.bounds.min).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
+    if (trunks.isFree(q, RobotBody::sphere(1e-9))) continue;
+    ++inside;
+    ASSERT_FALSE(p.world.obstacles->isFree(q, RobotBody::sphere(1e-9))) << q.transpose();
+  }
+  EXPECT_GT(inside, 100);
+  // Deterministic: the same command writes the same bytes.
+  const std::string first_bt = readFile(bt);
+  ASSERT_EQ(
+      runCli("generate forest --seed 3 --count 12 --min-gap 1.3 --format bt --robot-box 1 1 0.8 --out " +
+             yaml)
+          .status,
+      0);
+  EXPECT_EQ(readFile(bt), first_bt);
+  EXPECT_EQ(readFile(yaml), text);
+}
+
+TEST(GenerateCli, VoxelExportNeedsOutAndRobotBoxNeedsIt) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"generate forest --seed 1 --format bt", "--out"},
+      {"generate forest --seed 1 --robot-box 1 1 1", "--format bt"},
+      {"generate forest --seed 1 --format png --out x.yaml", "--format"},
+      {"generate forest --seed 1 --format bt --robot-box 1 1 --out x.yaml", "--robot-box"},
+      {"generate forest --seed 1 --format bt --robot-box 1 -1 1 --out x.yaml", "--robot-box"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CliRun run = runCli(args);
+    EXPECT_EQ(run.status, 2) << args << "\n" << run.out << run.err;
+    EXPECT_CONTAINS(run.err, message);
+  }
+}
+
+// Regression: the committed voxel benchmark worlds (tools/voxel_worlds.sh) are what the CLI
+// writes now, byte for byte, and each FCL twin differs only in its collision mode.
+TEST(GenerateCli, CommittedVoxelWorldsMatchTheExport) {
+  const std::string committed = mavplan::test::sourceConfig("bench/worlds/voxel/");
+  const std::string dir = std::string(MAVPLAN_TEST_DATA_DIR) + "/gen_voxel_worlds";
+  std::filesystem::create_directories(dir);
+  for (int seed = 0; seed < 20; ++seed) {
+    const std::string name = std::string("forest_box_") + (seed < 10 ? "0" : "") + std::to_string(seed);
+    const CliRun run = runCli("generate forest --seed " + std::to_string(seed) +
+                              " --count 20 --min-gap 1.3 --format bt --robot-box 1 1 0.8 --out " + dir + "/" +
+                              name + ".yaml");
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(readFile(dir + "/" + name + ".yaml"), readFile(committed + name + ".yaml"))
+        << name << ".yaml drifted; regenerate with tools/voxel_worlds.sh";
+    EXPECT_EQ(readFile(dir + "/" + name + ".bt"), readFile(committed + name + ".bt"))
+        << name << ".bt drifted; regenerate with tools/voxel_worlds.sh";
+    const std::string twin = readFile(committed + "fcl/" + name + ".yaml");
+    EXPECT_CONTAINS(twin, "  voxel_collision: fcl\n  octomap: ../" + name + ".bt\n");
   }
 }

@@ -38,3 +38,12 @@ add_executable(mavplan_perception_bench tools/pipeline_bench.cpp)  # pipeline st
 target_link_libraries(mavplan_perception_bench PRIVATE mavplan_perception mavplan_world_io)
 add_executable(mavplan_sim_bench tools/sim_bench.cpp)  # lidar ray casting (target from plugins/drone_sim)
 target_link_libraries(mavplan_sim_bench PRIVATE mavplan_sim)
+# The textbook OMPL setup (grid dilated once, discrete motion checks, plain A*): the reference
+# mavplan's planning times are compared with in docs/bench/voxel. Independent of mavplan's code.
+add_executable(mavplan_textbook_ompl tools/textbook_ompl.cpp)
+target_include_directories(mavplan_textbook_ompl PRIVATE ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(mavplan_textbook_ompl PRIVATE ${OMPL_LIBRARIES} ${OCTOMAP_LIBRARIES} yaml-cpp Eigen3::Eigen CLI11::CLI11)
+# isFree / isSegmentFree: the voxel grid against FCL on one world (Google Benchmark).
+find_package(benchmark REQUIRED)
+add_executable(mavplan_collision_bench tools/collision_bench.cpp)
+target_link_libraries(mavplan_collision_bench PRIVATE mavplan_framework mavplan_world_io benchmark::benchmark)

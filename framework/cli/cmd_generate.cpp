@@ -3,29 +3,62 @@
 #include "validators.hpp"
 
 #include <mavplan/errors.hpp>
+#include <mavplan/voxel_export.hpp>
 #include <mavplan/world_generator.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <sstream>
+#include <vector>
 
 namespace mavplan::cli {
 
 namespace {
 
 struct GenerateOptions {
-  std::string out;  // empty: stdout
+  std::string out;                // empty: stdout
+  std::string format = "yaml";    // yaml: primitives inline; bt: voxels in OUT.bt beside OUT
+  std::vector<double> robot_box;  // empty: the generator's sphere
   BoxesOptions boxes;
   ForestOptions forest;
 };
 
-int write(const GeneratedProblem& p, const std::string& out) {
+void writeText(const std::string& text, const std::string& out) {
   if (out.empty()) {
-    std::cout << p.yaml;
-    return 0;
+    std::cout << text;
+    return;
   }
   std::ofstream file(out, std::ios::binary | std::ios::trunc);
-  if (!(file << p.yaml) || !file.flush()) throw ConfigError("--out: cannot write " + out);
+  if (!(file << text) || !file.flush()) throw ConfigError("--out: cannot write " + out);
+}
+
+int write(const GeneratedProblem& p, const GenerateOptions& o) {
+  if (o.format == "yaml" && o.robot_box.empty()) {
+    writeText(p.yaml, o.out);
+    return 0;
+  }
+  // Voxels (and a box robot) go through the voxel export: two files, so --out is needed.
+  if (o.format != "bt") throw ConfigError("--robot-box needs --format bt (the voxel export)");
+  if (o.out.empty()) throw ConfigError("--format bt writes two files (OUT and OUT.bt): give --out");
+  namespace fs = std::filesystem;
+  const fs::path yaml(o.out), bt = fs::path(o.out).replace_extension(".bt");
+  std::optional<Vec3> box;
+  std::string command =
+      (p.command.empty() ? std::string("mavplan generate ") + p.generator : p.command) + " --format bt";
+  if (!o.robot_box.empty()) {
+    box = Vec3(o.robot_box[0], o.robot_box[1], o.robot_box[2]);
+    std::ostringstream b;
+    b << " --robot-box " << o.robot_box[0] << " " << o.robot_box[1] << " " << o.robot_box[2];
+    command += b.str();
+  }
+  command += " --out " + yaml.filename().string();
+  const VoxelProblem v = exportVoxelProblem(p, box, bt.string(), bt.filename().string(), command);
+  writeText(v.yaml, o.out);
+  std::cerr << "wrote " << o.out << " and " << bt.string() << " (" << v.occupied_voxels
+            << " occupied voxels)\n";
   return 0;
 }
 
@@ -41,6 +74,15 @@ void addCommon(CLI::App* cmd, GenerateOptions& o, std::uint64_t& seed, int& coun
   cmd->add_option("--robot-radius", robot_radius_m, "Robot sphere radius (m)")
       ->check(kPositive)
       ->capture_default_str();
+  cmd->add_option(
+         "--format", o.format,
+         "yaml: the primitives inline; bt: rasterised into an OctoMap OUT.bt beside OUT (needs --out)")
+      ->check(CLI::IsMember({"yaml", "bt"}))
+      ->capture_default_str();
+  cmd->add_option("--robot-box", o.robot_box,
+                  "With --format bt: the robot as an axis-aligned box of these edge lengths (m), X Y Z")
+      ->expected(3)
+      ->check(kPositive);
 }
 
 }  // namespace
@@ -67,7 +109,7 @@ void addGenerateCommand(CLI::App& app, Action& action) {
   boxes->add_option("--max-size", b.max_size_m, "Box sides are below this (m)")
       ->check(kPositive)
       ->capture_default_str();
-  boxes->callback([o, &action] { action = [o] { return write(generateBoxes(o->boxes), o->out); }; });
+  boxes->callback([o, &action] { action = [o] { return write(generateBoxes(o->boxes), *o); }; });
 
   CLI::App* forest =
       cmd->add_subcommand("forest", "10 x 10 x 5 m forest of full-height vertical trunks with a minimum gap");
@@ -82,7 +124,7 @@ void addGenerateCommand(CLI::App& app, Action& action) {
   forest->add_option("--min-gap", f.min_gap_m, "Minimum distance between trunk surfaces (m)")
       ->check(kNonNegative)
       ->capture_default_str();
-  forest->callback([o, &action] { action = [o] { return write(generateForest(o->forest), o->out); }; });
+  forest->callback([o, &action] { action = [o] { return write(generateForest(o->forest), *o); }; });
 }
 
 }  // namespace mavplan::cli

@@ -87,7 +87,8 @@ ob::SpaceInformationPtr makeSpaceInformation(const Aabb& bounds, ObstacleQueryPt
     b.setLow(i, bounds.min[i]);
     b.setHigh(i, bounds.max[i]);
   }
-  space->setBounds(b);  // OMPL checks low < high and throws otherwise
+  space->setBounds(b);       // OMPL checks low < high and throws otherwise
+  obstacles->prepare(body);  // per-body structures now, not in the first timed query
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<ObstacleValidityChecker>(si, obstacles, body));
   si->setMotionValidator(std::make_shared<SweptMotionValidator>(si, obstacles, body));

@@ -1,6 +1,8 @@
 #include <mavplan/octree_range.hpp>
 #include <mavplan/world.hpp>
 
+#include "voxel_collider.hpp"
+
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
@@ -49,11 +51,12 @@ struct Obstacle {
   std::string name;
   std::size_t index = 0;
   Vec3 center = Vec3::Zero();
-  Vec3 half_size = Vec3::Zero();                  // Box
-  double radius = 0.0;                            // Sphere, Cylinder
-  double half_height = 0.0;                       // Cylinder
-  std::shared_ptr<const octomap::OcTree> tree;    // Octree, Voxels
-  std::unique_ptr<fcl::CollisionObjectd> object;  // null for an empty octree
+  Vec3 half_size = Vec3::Zero();                    // Box
+  double radius = 0.0;                              // Sphere, Cylinder
+  double half_height = 0.0;                         // Cylinder
+  std::shared_ptr<const octomap::OcTree> tree;      // Octree, Voxels
+  const detail::VoxelCollider* collider = nullptr;  // set when the grid answers its collisions
+  std::unique_ptr<fcl::CollisionObjectd> object;    // null for an empty octree
 };
 
 fcl::Transform3d translation(const Vec3& p) {
@@ -208,9 +211,16 @@ struct FclWorld::Impl {
   double resolution = 0.1;
   std::vector<std::unique_ptr<Obstacle>> obstacles;  // stable addresses: FCL user data points here
 
+  VoxelCollision voxel_collision = VoxelCollision::Grid;
+
   // Built lazily on the first query after adding, under a mutex, so concurrent readers never
-  // see a half-built tree and never mutate it afterwards (collide/distance are read-only).
+  // see a half-built structure and never mutate it afterwards (collide/distance are read-only).
+  // `manager` holds every obstacle (distances, names); `checks` only those no voxel collider
+  // answers, so a pure voxel world makes no FCL call at all in isFree / isSegmentFree.
   mutable fcl::DynamicAABBTreeCollisionManagerd manager;
+  mutable fcl::DynamicAABBTreeCollisionManagerd checks;
+  mutable std::size_t check_count = 0;
+  mutable std::vector<std::unique_ptr<detail::VoxelCollider>> colliders;
   mutable std::mutex manager_mutex;
   mutable std::atomic<bool> manager_stale{false};
 
@@ -229,20 +239,46 @@ struct FclWorld::Impl {
     o.object = std::move(object);
   }
 
+  void build() const {
+    std::vector<fcl::CollisionObjectd*> all, rest;
+    colliders.clear();
+    for (const auto& o : obstacles) {
+      o->collider = nullptr;
+      if (o->tree && voxel_collision == VoxelCollision::Grid) {
+        // Null for an empty tree (nothing to hit) or one too large for a grid (FCL keeps it).
+        if (auto c = detail::VoxelCollider::build(*o->tree)) {
+          o->collider = c.get();
+          colliders.push_back(std::move(c));
+        }
+      }
+      if (!o->object) continue;
+      all.push_back(o->object.get());
+      if (o->collider == nullptr) rest.push_back(o->object.get());
+    }
+    manager.clear();
+    manager.registerObjects(all);  // top-down build of a balanced tree
+    manager.setup();
+    checks.clear();
+    checks.registerObjects(rest);
+    checks.setup();
+    check_count = rest.size();
+  }
+
   const fcl::DynamicAABBTreeCollisionManagerd& broadphase() const {
     if (manager_stale.load(std::memory_order_acquire)) {
       std::lock_guard<std::mutex> lock(manager_mutex);
       if (manager_stale.load(std::memory_order_relaxed)) {
-        std::vector<fcl::CollisionObjectd*> objects;
-        for (const auto& o : obstacles)
-          if (o->object) objects.push_back(o->object.get());
-        manager.clear();
-        manager.registerObjects(objects);  // top-down build of a balanced tree
-        manager.setup();
+        build();
         manager_stale.store(false, std::memory_order_release);
       }
     }
     return manager;
+  }
+
+  // The broadphase of the obstacles the colliders do not answer (after broadphase()).
+  const fcl::DynamicAABBTreeCollisionManagerd& checkBroadphase() const {
+    broadphase();
+    return checks;
   }
 
   bool collides(fcl::CollisionObjectd& query, std::vector<const Obstacle*>* hits = nullptr) const {
@@ -250,6 +286,14 @@ struct FclWorld::Impl {
     data.query = &query;
     data.hits = hits;
     broadphase().collide(&query, &data, collideCallback);
+    return data.hit;
+  }
+
+  // Collision against the obstacles FCL answers for isFree / isSegmentFree.
+  bool checkCollides(fcl::CollisionObjectd& query) const {
+    CollideData data;
+    data.query = &query;
+    checkBroadphase().collide(&query, &data, collideCallback);
     return data.hit;
   }
 
@@ -271,7 +315,7 @@ struct FclWorld::Impl {
   bool boxSweepFree(const Vec3& a, const Vec3& b, const Vec3& size, double spacing) const {
     const Vec3 d = b - a;
     auto cover = makeBoxObject(0.5 * (a + b), size + d.cwiseAbs());
-    if (!collides(*cover)) return true;
+    if (!checkCollides(*cover)) return true;
     if (d.norm() <= spacing) return false;
     const Vec3 mid = 0.5 * (a + b);
     return boxSweepFree(a, mid, size, spacing) && boxSweepFree(mid, b, size, spacing);
@@ -383,19 +427,39 @@ std::vector<std::string> FclWorld::collidingObstacles(const Vec3& position, cons
   return names;
 }
 
+void FclWorld::setVoxelCollision(VoxelCollision mode) {
+  impl_->voxel_collision = mode;
+  impl_->manager_stale.store(true, std::memory_order_release);
+}
+
+VoxelCollision FclWorld::voxelCollision() const { return impl_->voxel_collision; }
+
+void FclWorld::prepare(const RobotBody& body) const {
+  impl_->broadphase();
+  for (const auto& c : impl_->colliders) c->prepare(body);
+}
+
 bool FclWorld::isFree(const Vec3& position, const RobotBody& body) const {
   if (!position.allFinite()) return false;  // FCL's answer for NaN is arbitrary; never call it free
+  impl_->broadphase();
+  for (const auto& c : impl_->colliders)
+    if (!c->isFree(position, body)) return false;
+  if (impl_->check_count == 0) return true;
   auto query = makeBodyObject(position, body);
-  return !impl_->collides(*query);
+  return !impl_->checkCollides(*query);
 }
 
 bool FclWorld::isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const {
   if (!a.allFinite() || !b.allFinite()) return false;
   const double length = (b - a).norm();
   if (length < 1e-12) return isFree(a, body);
+  impl_->broadphase();
+  for (const auto& c : impl_->colliders)
+    if (!c->isSegmentFree(a, b, body)) return false;
+  if (impl_->check_count == 0) return true;
   if (body.shape == RobotBody::Shape::Sphere) {
     auto capsule = makeCapsuleObject(a, b, body.radius_m);
-    return !impl_->collides(*capsule);
+    return !impl_->checkCollides(*capsule);
   }
   // Spacing: half the finer of the world resolution and the body's smallest half-size, so the
   // conservative margin (<= spacing/2 per axis) stays small next to both.

@@ -124,7 +124,7 @@ void addPointCloud(FclWorld& world, const ConfigNode& node, double default_resol
 LoadedWorld loadWorldMap(const ConfigNode& node) {
   if (!node.isMap())
     node.fail("expected a world file path or a map with bounds, obstacles, octomap, point_cloud");
-  node.allowOnly({"bounds", "resolution_m", "obstacles", "octomap", "point_cloud"});
+  node.allowOnly({"bounds", "resolution_m", "obstacles", "octomap", "point_cloud", "voxel_collision"});
   LoadedWorld out;
   out.source = node.file();
   out.bounds = loadBounds(node.required("bounds"));
@@ -138,6 +138,10 @@ LoadedWorld loadWorldMap(const ConfigNode& node) {
                             : tree          ? tree->getResolution()
                                             : kDefaultResolution;
   out.obstacles = std::make_shared<FclWorld>(resolution);
+  // grid (default): voxels checked on dilated bitmaps; fcl: FCL's OcTree, the reference.
+  if (const auto mode = node.optional("voxel_collision"))
+    out.obstacles->setVoxelCollision(mode->asChoice({"grid", "fcl"}) == "fcl" ? VoxelCollision::Fcl
+                                                                              : VoxelCollision::Grid);
   if (auto obstacles = node.optional("obstacles"))
     for (const auto& o : obstacles->elements()) addObstacle(*out.obstacles, o);
   if (tree) {

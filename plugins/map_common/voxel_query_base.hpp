@@ -12,7 +12,7 @@
 // Collision semantics are those of FclWorld (docs/collision.md): a sphere body is exact, its
 // sweep (a capsule) is exact, an axis-aligned box body is exact, and the box sweep is the same
 // conservative cover-and-halve scheme with the same spacing bound.
-#include "voxel_geometry.hpp"
+#include <mavplan/voxel_geometry.hpp>
 
 #include <mavplan/obstacle_query.hpp>
 

@@ -37,6 +37,10 @@ class ObstacleQuery {
   // centre for voxel maps, the closest point of each primitive for primitive worlds).
   virtual std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const = 0;
 
+  // Builds whatever the implementation keeps per robot body (the voxel worlds' dilated grids)
+  // now, so the first timed query does not pay for it. Optional: queries build it on demand.
+  virtual void prepare(const RobotBody& /*body*/) const {}
+
   // The obstacle resolution: voxel size for voxel maps, the configured resolution for
   // primitive worlds. Grid planners use it as their lattice spacing.
   virtual double resolution_m() const = 0;

@@ -1,6 +1,10 @@
 #pragma once
 // A static obstacle world for planning queries: boxes, spheres, vertical cylinders, OctoMap
-// octrees and voxelised point clouds, answered exactly with FCL.
+// octrees and voxelised point clouds. Primitives are answered with FCL. Collision checks
+// against voxels (octrees, point clouds) go through a voxel grid by default: bitmaps dilated
+// once per robot body, a cell walk along segments and exact closed-form tests in the thin band
+// next to obstacles, giving FCL's answers at grid speed (docs/collision.md, "Voxel worlds").
+// Distances (clearance, nearestObstacle) and obstaclesWithin always use FCL / the octree.
 //
 // Swept-volume checks (isSegmentFree) are exact for a sphere body: the volume a sphere sweeps
 // along a segment is a capsule, which FCL checks directly, so no obstacle however thin is
@@ -20,6 +24,10 @@ class OcTree;
 }
 
 namespace mavplan {
+
+// How isFree / isSegmentFree check voxels: the grid (default), or FCL's OcTree collision (the
+// reference the grid is tested against, and the baseline of docs/bench/voxel).
+enum class VoxelCollision { Grid, Fcl };
 
 class FclWorld : public ObstacleQuery {
  public:
@@ -42,6 +50,10 @@ class FclWorld : public ObstacleQuery {
   // Non-finite points are skipped; returns how many were skipped.
   std::size_t addVoxels(const std::vector<Vec3>& points, double voxel_size_m, const std::string& name = "");
 
+  // Before the first query (later calls rebuild the query structures on the next query).
+  void setVoxelCollision(VoxelCollision mode);
+  VoxelCollision voxelCollision() const;
+
   std::size_t obstacleCount() const;
   // Names of the obstacles that `body` at `position` touches (for error messages).
   std::vector<std::string> collidingObstacles(const Vec3& position, const RobotBody& body) const;
@@ -52,6 +64,7 @@ class FclWorld : public ObstacleQuery {
   std::optional<NearestObstacle> nearestObstacle(const Vec3& position) const override;
   std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const override;
   double resolution_m() const override;
+  void prepare(const RobotBody& body) const override;
 
  private:
   struct Impl;

@@ -11,6 +11,8 @@
 //     - {type: cylinder, center: [x, y, z], radius: r, height: h}   # vertical
 //   octomap: file.bt | file.ot                   # optional, relative to the YAML file
 //   point_cloud: {file: cloud.pcd, resolution_m: 0.1}   # optional; each point a voxel
+//   voxel_collision: grid | fcl                  # optional, default grid: how voxels are checked
+//                                                # (docs/collision.md, "Voxel worlds")
 // Any combination of obstacles, octomap and point_cloud may be given; none is an empty world.
 #include <mavplan/config.hpp>
 #include <mavplan/planning.hpp>  // LoadedWorld, PlanningProblem

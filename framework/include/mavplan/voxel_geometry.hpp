@@ -1,6 +1,6 @@
 #pragma once
 // Exact closed-form tests between the robot body and one axis-aligned voxel, shared by the
-// voxel map backends (header-only, compiled into each plugin). They give the same answers as
+// voxel map backends and the static worlds' voxel collider (header-only). They give the same answers as
 // FCL's sphere/box/capsule-vs-box checks (tests/test_voxel_geometry.cpp compares them on
 // thousands of random cases) at a fraction of the cost, which is what keeps isFree cheap.
 #include <mavplan/geometry.hpp>

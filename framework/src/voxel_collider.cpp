@@ -1,0 +1,522 @@
+#include "voxel_collider.hpp"
+
+#include <mavplan/voxel_geometry.hpp>
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mavplan::detail {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Grid keys of coordinates beyond this are outside every grid (OctoMap keys span ±2^15 cells).
+constexpr double kKeyLimit = 1e12;
+
+// Bits of one row shifted towards higher x by s (s >= 1), within `n` words.
+void shiftUp(const std::uint64_t* in, std::uint64_t* out, std::int64_t n, std::int64_t s) {
+  const std::int64_t words = s >> 6, bits = s & 63;
+  for (std::int64_t i = n - 1; i >= 0; --i) {
+    const std::int64_t j = i - words;
+    std::uint64_t v = 0;
+    if (j >= 0) {
+      v = in[j] << bits;
+      if (bits != 0 && j >= 1) v |= in[j - 1] >> (64 - bits);
+    }
+    out[i] = v;
+  }
+}
+
+void shiftDown(const std::uint64_t* in, std::uint64_t* out, std::int64_t n, std::int64_t s) {
+  const std::int64_t words = s >> 6, bits = s & 63;
+  for (std::int64_t i = 0; i < n; ++i) {
+    const std::int64_t j = i + words;
+    std::uint64_t v = 0;
+    if (j < n) {
+      v = in[j] >> bits;
+      if (bits != 0 && j + 1 < n) v |= in[j + 1] << (64 - bits);
+    }
+    out[i] = v;
+  }
+}
+
+// row := row dilated by w cells along x (each set bit also sets its w neighbours each side).
+void dilateRow(std::uint64_t* row, std::int64_t n, std::int64_t w, std::vector<std::uint64_t>& scratch) {
+  scratch.resize(static_cast<std::size_t>(2 * n));
+  std::uint64_t* up = scratch.data();
+  std::uint64_t* down = scratch.data() + n;
+  // Dilating by s after dilating by t dilates by t + s: 1, 2, 4, ... up to w in log steps.
+  for (std::int64_t done = 0, step = 1; done < w; step *= 2) {
+    const std::int64_t s = std::min(step, w - done);
+    shiftUp(row, up, n, s);
+    shiftDown(row, down, n, s);
+    for (std::int64_t i = 0; i < n; ++i) row[i] |= up[i] | down[i];
+    done += s;
+  }
+}
+
+// One row offset of a dilation stencil: cells (±0..w, dy, dz) around each occupied voxel.
+struct StencilRow {
+  std::int64_t dy, dz, w;
+};
+
+// The stencils of a body in cells (see the header for maybe/sure). For a sphere of radius R the
+// closed cell c grown by the margin reaches voxel o iff the gaps g(d) = max(0, |d| - 1) per axis
+// satisfy sum g² <= ((R + margin)/res)²; every point of cell c lies within R of voxel o iff
+// sum d² <= (R/res)². For a box of half extents h the tests are |d_i| <= (h_i + margin)/res + 1
+// and |d_i| <= h_i/res per axis.
+std::vector<StencilRow> maybeStencil(const RobotBody& body, double res, double margin) {
+  std::vector<StencilRow> rows;
+  if (body.shape == RobotBody::Shape::Sphere) {
+    const double rho = (body.radius_m + margin) / res, rho2 = rho * rho;
+    const auto k = static_cast<std::int64_t>(std::floor(rho)) + 1;
+    auto gap = [](std::int64_t d) { return std::max<std::int64_t>(0, std::abs(d) - 1); };
+    for (std::int64_t dz = -k; dz <= k; ++dz)
+      for (std::int64_t dy = -k; dy <= k; ++dy) {
+        const double s = static_cast<double>(gap(dy) * gap(dy) + gap(dz) * gap(dz));
+        if (s <= rho2)
+          rows.push_back({dy, dz, static_cast<std::int64_t>(std::floor(std::sqrt(rho2 - s))) + 1});
+      }
+    return rows;
+  }
+  std::int64_t k[3];
+  for (int i = 0; i < 3; ++i)
+    k[i] = static_cast<std::int64_t>(std::floor((0.5 * body.size_m[i] + margin) / res)) + 1;
+  for (std::int64_t dz = -k[2]; dz <= k[2]; ++dz)
+    for (std::int64_t dy = -k[1]; dy <= k[1]; ++dy) rows.push_back({dy, dz, k[0]});
+  return rows;
+}
+
+// Rounding may make a cell "sure" whose far corner lies up to 1e-9 of the body's size outside
+// the body's reach: such a point is called blocked though its clearance is below 1 nm.
+constexpr double kSureSlack = 1.0 + 1e-9;
+
+std::vector<StencilRow> sureStencil(const RobotBody& body, double res) {
+  std::vector<StencilRow> rows;
+  if (body.shape == RobotBody::Shape::Sphere) {
+    const double rho = body.radius_m / res * kSureSlack, rho2 = rho * rho;
+    const auto k = static_cast<std::int64_t>(std::floor(rho));
+    for (std::int64_t dz = -k; dz <= k; ++dz)
+      for (std::int64_t dy = -k; dy <= k; ++dy) {
+        const double s = static_cast<double>(dy * dy + dz * dz);
+        if (s <= rho2) rows.push_back({dy, dz, static_cast<std::int64_t>(std::floor(std::sqrt(rho2 - s)))});
+      }
+    return rows;
+  }
+  std::int64_t k[3];
+  for (int i = 0; i < 3; ++i)
+    k[i] = static_cast<std::int64_t>(std::floor(0.5 * body.size_m[i] / res * kSureSlack));
+  for (std::int64_t dz = -k[2]; dz <= k[2]; ++dz)
+    for (std::int64_t dy = -k[1]; dy <= k[1]; ++dy) rows.push_back({dy, dz, k[0]});
+  return rows;
+}
+
+// A box whose half extents are whole numbers of voxels: then the centres that touch a voxel form exactly a
+// union of closed grid cells (voxel o reaches [o - h, o + 1 + h] voxels), so "sure" is the whole answer and
+// there is no band: a cell outside it meets the reachable set on its faces at most (zero clearance).
+bool gridAlignedBox(const RobotBody& body, double res) {
+  if (body.shape != RobotBody::Shape::Box) return false;
+  for (int i = 0; i < 3; ++i) {
+    const double k = 0.5 * body.size_m[i] / res;
+    if (std::abs(k - std::round(k)) > 1e-9 * std::max(1.0, k)) return false;
+  }
+  return true;
+}
+
+std::int64_t extent(const std::vector<StencilRow>& rows, std::int64_t StencilRow::*member) {
+  std::int64_t e = 0;
+  for (const auto& r : rows) e = std::max(e, std::abs(r.*member));
+  return e;
+}
+
+bool sameBody(const RobotBody& x, const RobotBody& y) {
+  if (x.shape != y.shape) return false;
+  return x.shape == RobotBody::Shape::Sphere ? x.radius_m == y.radius_m : x.size_m == y.size_m;
+}
+
+// Half extents of the box around a body centre that holds every voxel centre the body can touch.
+Vec3 reachOf(const RobotBody& body, double half_voxel) {
+  return body.shape == RobotBody::Shape::Sphere ? Vec3::Constant(body.radius_m + half_voxel)
+                                                : Vec3(0.5 * body.size_m.array() + half_voxel);
+}
+
+}  // namespace
+
+void CellBits::resize(std::int64_t x, std::int64_t y, std::int64_t z) {
+  nx = x;
+  ny = y;
+  nz = z;
+  words_per_row = (x + 63) / 64;
+  words.assign(static_cast<std::size_t>(words_per_row * y * z), 0);
+}
+
+struct VoxelCollider::Dilation {
+  RobotBody body;
+  std::int64_t origin[3] = {0, 0, 0};  // key of cell (0, 0, 0)
+  CellBits maybe, sure;
+  // Per cell, the L∞ distance in cells to the nearest "maybe" cell (0 on one, capped at 255);
+  // empty for grids above kMaxRadiusCells. A segment walk jumps across such clear cubes.
+  std::vector<std::uint8_t> clear_radius;
+  std::size_t index(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return static_cast<std::size_t>((z * maybe.ny + y) * maybe.nx + x);
+  }
+};
+
+namespace {
+
+// Cells above this walk every cell (the radius map costs a byte per cell).
+constexpr std::int64_t kMaxRadiusCells = std::int64_t{1} << 27;
+
+// L∞ distance transform of the maybe bitmap: two chamfer passes over the 26-neighbourhood with
+// unit weights (exact for the L∞ metric), saturating at 255. The outermost layer is never maybe
+// (the dilation pads one spare cell) and is given radius 1, a safe under-estimate that keeps
+// the passes free of bounds checks.
+void computeClearRadius(VoxelCollider::Dilation& d) {
+  const std::int64_t nx = d.maybe.nx, ny = d.maybe.ny, nz = d.maybe.nz;
+  if (nx * ny * nz > kMaxRadiusCells || nx < 3 || ny < 3 || nz < 3) return;
+  std::vector<std::uint8_t>& r = d.clear_radius;
+  r.assign(static_cast<std::size_t>(nx * ny * nz), 1);
+  for (std::int64_t z = 1; z + 1 < nz; ++z)
+    for (std::int64_t y = 1; y + 1 < ny; ++y)
+      for (std::int64_t x = 1; x + 1 < nx; ++x) r[d.index(x, y, z)] = d.maybe.get(x, y, z) ? 0 : 255;
+  // The 13 neighbours before a cell in x-fastest order, as index offsets.
+  std::vector<std::ptrdiff_t> before;
+  for (std::int64_t dz = -1; dz <= 0; ++dz)
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        if (dz < 0 || dy < 0 || (dy == 0 && dx < 0)) before.push_back((dz * ny + dy) * nx + dx);
+  std::uint8_t* v = r.data();
+  for (std::int64_t z = 1; z + 1 < nz; ++z)
+    for (std::int64_t y = 1; y + 1 < ny; ++y)
+      for (std::int64_t x = 1, i = static_cast<std::int64_t>(d.index(1, y, z)); x + 1 < nx; ++x, ++i) {
+        if (v[i] == 0) continue;
+        unsigned best = v[i];
+        for (std::ptrdiff_t o : before) best = std::min<unsigned>(best, v[i + o] + 1u);
+        v[i] = static_cast<std::uint8_t>(best);
+      }
+  for (std::int64_t z = nz - 2; z >= 1; --z)
+    for (std::int64_t y = ny - 2; y >= 1; --y)
+      for (std::int64_t x = nx - 2, i = static_cast<std::int64_t>(d.index(nx - 2, y, z)); x >= 1; --x, --i) {
+        if (v[i] == 0) continue;
+        unsigned best = v[i];
+        for (std::ptrdiff_t o : before) best = std::min<unsigned>(best, v[i - o] + 1u);
+        v[i] = static_cast<std::uint8_t>(best);
+      }
+}
+
+}  // namespace
+
+VoxelCollider::~VoxelCollider() = default;
+
+std::unique_ptr<VoxelCollider> VoxelCollider::build(const octomap::OcTree& tree) {
+  std::unique_ptr<VoxelCollider> c(new VoxelCollider());
+  c->res_ = tree.getResolution();
+  c->inv_res_ = 1.0 / c->res_;
+  // Each occupied leaf as a key range [lo, lo + n) per axis; pruned leaves cover 2^k voxels.
+  struct Range {
+    std::int64_t lo[3];
+    std::int64_t n;
+  };
+  std::vector<Range> leaves;
+  std::int64_t lo[3] = {std::numeric_limits<std::int64_t>::max(), 0, 0}, hi[3] = {0, 0, 0};
+  for (int i = 1; i < 3; ++i) lo[i] = lo[0];
+  for (int i = 0; i < 3; ++i) hi[i] = std::numeric_limits<std::int64_t>::min();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    Range r;
+    r.n = std::llround(it.getSize() * c->inv_res_);
+    for (int i = 0; i < 3; ++i) {
+      const double centre = tree.keyToCoord(it.getKey()[i], it.getDepth());  // double precision
+      r.lo[i] = std::llround((centre - 0.5 * it.getSize()) * c->inv_res_);
+      lo[i] = std::min(lo[i], r.lo[i]);
+      hi[i] = std::max(hi[i], r.lo[i] + r.n - 1);
+    }
+    leaves.push_back(r);
+  }
+  if (leaves.empty()) return nullptr;
+  const std::int64_t nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
+  if (static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz) >
+      static_cast<double>(kMaxCells))
+    return nullptr;
+  for (int i = 0; i < 3; ++i) c->origin_[i] = lo[i];
+  c->occupied_.resize(nx, ny, nz);
+  for (const Range& r : leaves)
+    for (std::int64_t z = 0; z < r.n; ++z)
+      for (std::int64_t y = 0; y < r.n; ++y)
+        for (std::int64_t x = 0; x < r.n; ++x)
+          c->occupied_.set(r.lo[0] - lo[0] + x, r.lo[1] - lo[1] + y, r.lo[2] - lo[2] + z);
+  for (std::uint64_t w : c->occupied_.words)
+    c->occupied_count_ += static_cast<std::size_t>(__builtin_popcountll(w));
+  return c;
+}
+
+const VoxelCollider::Dilation& VoxelCollider::dilationFor(const RobotBody& body) const {
+  if (const Dilation* d = last_.load(std::memory_order_acquire); d != nullptr && sameBody(d->body, body))
+    return *d;
+  std::lock_guard<std::mutex> lock(dilations_mutex_);
+  for (const auto& d : dilations_)
+    if (sameBody(d->body, body)) {
+      last_.store(d.get(), std::memory_order_release);
+      return *d;
+    }
+  auto d = std::make_unique<Dilation>();
+  d->body = body;
+  const std::vector<StencilRow> sure = sureStencil(body, res_);
+  const std::vector<StencilRow> maybe =
+      gridAlignedBox(body, res_) ? sure : maybeStencil(body, res_, kMargin_m);
+  // The dilated grid pads the occupied one by the maybe stencil's reach on every side, plus one
+  // cell that is never "maybe": rounding where a segment is clipped to the box stays harmless.
+  const std::int64_t pad[3] = {extent(maybe, &StencilRow::w) + 1, extent(maybe, &StencilRow::dy) + 1,
+                               extent(maybe, &StencilRow::dz) + 1};
+  for (int i = 0; i < 3; ++i) d->origin[i] = origin_[i] - pad[i];
+  const std::int64_t nx = occupied_.nx + 2 * pad[0], ny = occupied_.ny + 2 * pad[1],
+                     nz = occupied_.nz + 2 * pad[2];
+  d->maybe.resize(nx, ny, nz);
+  d->sure.resize(nx, ny, nz);
+  const std::int64_t wpr = d->maybe.words_per_row;
+  std::vector<std::uint64_t> scratch;
+
+  auto dilate = [&](const std::vector<StencilRow>& stencil, CellBits& out) {
+    // The occupied rows moved into the padded x frame and dilated along x, once per width used.
+    std::vector<std::int64_t> widths;
+    for (const auto& r : stencil) widths.push_back(r.w);
+    std::sort(widths.begin(), widths.end());
+    widths.erase(std::unique(widths.begin(), widths.end()), widths.end());
+    const std::size_t rows = static_cast<std::size_t>(occupied_.ny * occupied_.nz);
+    std::vector<std::vector<std::uint64_t>> by_width(
+        widths.size(), std::vector<std::uint64_t>(rows * static_cast<std::size_t>(wpr)));
+    std::vector<std::uint64_t> unshifted(static_cast<std::size_t>(wpr)), shifted;
+    for (std::int64_t z = 0; z < occupied_.nz; ++z)
+      for (std::int64_t y = 0; y < occupied_.ny; ++y) {
+        const std::size_t src = occupied_.row(y, z), row = static_cast<std::size_t>(z * occupied_.ny + y);
+        std::fill(unshifted.begin(), unshifted.end(), 0);
+        std::copy_n(occupied_.words.begin() + static_cast<std::ptrdiff_t>(src), occupied_.words_per_row,
+                    unshifted.begin());
+        shifted = unshifted;
+        if (pad[0] > 0) shiftUp(unshifted.data(), shifted.data(), wpr, pad[0]);
+        for (std::size_t k = 0; k < widths.size(); ++k) {
+          std::uint64_t* dst = by_width[k].data() + row * static_cast<std::size_t>(wpr);
+          std::copy(shifted.begin(), shifted.end(), dst);
+          dilateRow(dst, wpr, widths[k], scratch);
+        }
+      }
+    for (const auto& r : stencil) {
+      const std::size_t k =
+          static_cast<std::size_t>(std::lower_bound(widths.begin(), widths.end(), r.w) - widths.begin());
+      for (std::int64_t z = 0; z < occupied_.nz; ++z)
+        for (std::int64_t y = 0; y < occupied_.ny; ++y) {
+          const std::int64_t oy = y + pad[1] + r.dy, oz = z + pad[2] + r.dz;
+          if (oy < 0 || oy >= ny || oz < 0 || oz >= nz) continue;
+          const std::uint64_t* src = by_width[k].data() + static_cast<std::size_t>(z * occupied_.ny + y) *
+                                                              static_cast<std::size_t>(wpr);
+          std::uint64_t* dst = out.words.data() + out.row(oy, oz);
+          for (std::int64_t i = 0; i < wpr; ++i) dst[i] |= src[i];
+        }
+    }
+  };
+  dilate(maybe, d->maybe);
+  dilate(sure, d->sure);
+  computeClearRadius(*d);
+  dilations_.push_back(std::move(d));
+  last_.store(dilations_.back().get(), std::memory_order_release);
+  return *dilations_.back();
+}
+
+template <class Hit>
+bool VoxelCollider::anyOccupiedIn(const std::int64_t lo_key[3], const std::int64_t hi_key[3],
+                                  const Hit& hit) const {
+  std::int64_t lo[3], hi[3];
+  const std::int64_t n[3] = {occupied_.nx, occupied_.ny, occupied_.nz};
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = std::max<std::int64_t>(lo_key[i] - origin_[i], 0);
+    hi[i] = std::min<std::int64_t>(hi_key[i] - origin_[i], n[i] - 1);
+    if (lo[i] > hi[i]) return false;
+  }
+  for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+    for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+      const std::uint64_t* row = occupied_.words.data() + occupied_.row(y, z);
+      for (std::int64_t w = lo[0] >> 6; w <= hi[0] >> 6; ++w) {
+        std::uint64_t bits = row[w];
+        if (w == lo[0] >> 6) bits &= ~std::uint64_t{0} << (lo[0] & 63);
+        if (w == hi[0] >> 6 && (hi[0] & 63) != 63) bits &= (std::uint64_t{1} << ((hi[0] & 63) + 1)) - 1;
+        while (bits != 0) {
+          const std::int64_t x = w * 64 + __builtin_ctzll(bits);
+          bits &= bits - 1;
+          const Vec3 centre((static_cast<double>(origin_[0] + x) + 0.5) * res_,
+                            (static_cast<double>(origin_[1] + y) + 0.5) * res_,
+                            (static_cast<double>(origin_[2] + z) + 0.5) * res_);
+          if (hit(centre)) return true;
+        }
+      }
+    }
+  return false;
+}
+
+bool VoxelCollider::exactPointHit(const Vec3& p, const RobotBody& body) const {
+  const double half = 0.5 * res_;
+  const Vec3 reach = reachOf(body, half);
+  std::int64_t lo[3], hi[3];
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = static_cast<std::int64_t>(std::floor((p[i] - reach[i]) * inv_res_));
+    hi[i] = static_cast<std::int64_t>(std::floor((p[i] + reach[i]) * inv_res_));
+  }
+  if (body.shape == RobotBody::Shape::Sphere)
+    return anyOccupiedIn(lo, hi,
+                         [&](const Vec3& c) { return maps::sphereHitsVoxel(p, body.radius_m, c, half); });
+  const Vec3 hb = 0.5 * body.size_m;
+  return anyOccupiedIn(lo, hi, [&](const Vec3& c) { return maps::boxHitsVoxel(p, hb, c, half); });
+}
+
+bool VoxelCollider::exactSegmentHit(const Vec3& a, const Vec3& b, const RobotBody& body) const {
+  const double half = 0.5 * res_;
+  const Vec3 reach = reachOf(body, half);
+  std::int64_t lo[3], hi[3];
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = static_cast<std::int64_t>(std::floor((std::min(a[i], b[i]) - reach[i]) * inv_res_));
+    hi[i] = static_cast<std::int64_t>(std::floor((std::max(a[i], b[i]) + reach[i]) * inv_res_));
+  }
+  if (body.shape == RobotBody::Shape::Sphere)
+    return anyOccupiedIn(lo, hi,
+                         [&](const Vec3& c) { return maps::capsuleHitsVoxel(a, b, body.radius_m, c, half); });
+  // A box moving without rotation sweeps onto a voxel iff its centre's segment meets the voxel
+  // grown by the box's half extents (Minkowski sum of two boxes is a box).
+  const Vec3 grow = 0.5 * body.size_m + Vec3::Constant(half);
+  return anyOccupiedIn(
+      lo, hi, [&](const Vec3& c) { return maps::sqDistSegmentAabb(a, b, c - grow, c + grow) <= 0.0; });
+}
+
+bool VoxelCollider::isFree(const Vec3& p, const RobotBody& body) const {
+  if (!p.allFinite()) return false;
+  if ((p.array().abs() * inv_res_ > kKeyLimit).any()) return true;  // far beyond any voxel
+  const Dilation& d = dilationFor(body);
+  std::int64_t k[3];
+  const std::int64_t n[3] = {d.maybe.nx, d.maybe.ny, d.maybe.nz};
+  for (int i = 0; i < 3; ++i) {
+    k[i] = static_cast<std::int64_t>(std::floor(p[i] * inv_res_)) - d.origin[i];
+    if (k[i] < 0 || k[i] >= n[i]) return true;  // no centre out here reaches a voxel
+  }
+  if (!d.maybe.get(k[0], k[1], k[2])) return true;
+  if (d.sure.get(k[0], k[1], k[2])) return false;
+  return !exactPointHit(p, body);
+}
+
+bool VoxelCollider::isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const {
+  if (!a.allFinite() || !b.allFinite()) return false;
+  const Dilation& d = dilationFor(body);
+  const std::int64_t n[3] = {d.maybe.nx, d.maybe.ny, d.maybe.nz};
+  // Short segments (most of a planner's rewiring checks) by one lookup: from a in a sure cell
+  // the segment is blocked; if b lies within the clear cube round a's cell, so does the whole
+  // segment (the cube is convex).
+  if ((a.array().abs() * inv_res_ < kKeyLimit).all()) {
+    std::int64_t k[3];
+    bool inside = true;
+    for (int i = 0; i < 3 && inside; ++i) {
+      k[i] = static_cast<std::int64_t>(std::floor(a[i] * inv_res_)) - d.origin[i];
+      inside = k[i] >= 0 && k[i] < n[i];
+    }
+    if (inside) {
+      if (d.sure.get(k[0], k[1], k[2])) return false;
+      if (!d.clear_radius.empty()) {
+        const std::uint8_t r = d.clear_radius[d.index(k[0], k[1], k[2])];
+        if (r >= 2 && (b - a).cwiseAbs().maxCoeff() * inv_res_ <= static_cast<double>(r - 1)) return true;
+      }
+    }
+  }
+  // Clip to the dilated grid's box in world coordinates first: outside it no centre reaches a
+  // voxel, and cell coordinates of a far endpoint (1e300 m) would carry no precision.
+  double t0 = 0.0, t1 = 1.0;
+  const Vec3 ab = b - a;
+  for (int i = 0; i < 3; ++i) {
+    const double lo = static_cast<double>(d.origin[i]) * res_,
+                 hi = static_cast<double>(d.origin[i] + n[i]) * res_;
+    if (ab[i] == 0.0) {
+      if (a[i] < lo || a[i] > hi) return true;
+      continue;
+    }
+    double ta = (lo - a[i]) / ab[i], tb = (hi - a[i]) / ab[i];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (!(t0 <= t1)) return true;
+  const Vec3 ca = a + t0 * ab, cb = a + t1 * ab;  // the clipped segment, walked over [0, 1]
+  // u(t) = the point ca + t (cb - ca) in cell units of the dilated grid.
+  Vec3 u0, du;
+  for (int i = 0; i < 3; ++i) {
+    u0[i] = ca[i] * inv_res_ - static_cast<double>(d.origin[i]);
+    du[i] = cb[i] * inv_res_ - static_cast<double>(d.origin[i]) - u0[i];
+  }
+  t0 = 0.0;
+  t1 = 1.0;
+  // 3D DDA (Amanatides–Woo): every cell the clipped segment passes through, in order. Band
+  // cells (maybe, not sure) are gathered into runs; a sure cell ends the walk at once. From a
+  // cell whose clear radius is k >= 2 the walk jumps: every point within k - 1 cells (L∞) of a
+  // point of the cell lies in clear cells, so the segment may advance that far at once.
+  std::int64_t cell[3], step[3];
+  double t_max[3], t_delta[3];
+  double max_du = 0.0;
+  for (int i = 0; i < 3; ++i) max_du = std::max(max_du, std::abs(du[i]));
+  const bool jumps = !d.clear_radius.empty() && max_du > 0.0;
+  auto start = [&](double t) {  // (re)starts the walk at parameter t
+    for (int i = 0; i < 3; ++i) {
+      const double u = u0[i] + t * du[i];
+      cell[i] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(u)), 0, n[i] - 1);
+      if (du[i] > 0.0) {
+        step[i] = 1;
+        t_delta[i] = 1.0 / du[i];
+        t_max[i] = t + (static_cast<double>(cell[i] + 1) - u) / du[i];
+      } else if (du[i] < 0.0) {
+        step[i] = -1;
+        t_delta[i] = -1.0 / du[i];
+        t_max[i] = t + (static_cast<double>(cell[i]) - u) / du[i];
+      } else {
+        step[i] = 0;
+        t_delta[i] = kInf;
+        t_max[i] = kInf;
+      }
+    }
+  };
+  start(t0);
+  // A run of band cells is tested as soon as it ends (in order along the segment, no storage).
+  const Vec3 cab = cb - ca;
+  bool in_run = false;
+  double run_in = t0, run_out = t0, t_enter = t0;
+  // Each iteration leaves a cell or jumps at least one cell along the longest axis.
+  const std::int64_t max_steps = 2 * (n[0] + n[1] + n[2]) + 8;
+  std::int64_t steps = 0;
+  for (; steps < max_steps; ++steps) {
+    if (jumps) {
+      const std::uint8_t k = d.clear_radius[d.index(cell[0], cell[1], cell[2])];
+      if (k >= 2) {
+        const double t_jump = t_enter + static_cast<double>(k - 1) / max_du;
+        if (t_jump >= t1) break;
+        t_enter = t_jump;
+        start(t_jump);
+        continue;
+      }
+    }
+    const int axis = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    const double t_exit = std::min(t_max[axis], t1);
+    if (d.maybe.get(cell[0], cell[1], cell[2])) {
+      if (d.sure.get(cell[0], cell[1], cell[2])) return false;
+      if (!in_run) run_in = t_enter;
+      run_out = t_exit;
+      in_run = true;
+    } else if (in_run) {
+      if (exactSegmentHit(ca + run_in * cab, ca + run_out * cab, body)) return false;
+      in_run = false;
+    }
+    if (t_max[axis] > t1) break;
+    t_enter = t_max[axis];
+    cell[axis] += step[axis];
+    if (cell[axis] < 0 || cell[axis] >= n[axis]) break;
+    t_max[axis] += t_delta[axis];
+  }
+  if (steps == max_steps) return !exactSegmentHit(ca, cb, body);  // cannot happen; stay exact
+  return !(in_run && exactSegmentHit(ca + run_in * cab, ca + run_out * cab, body));
+}
+
+}  // namespace mavplan::detail

@@ -1,0 +1,92 @@
+#pragma once
+// Grid-speed collision checks against the occupied voxels of one OctoMap tree (internal to
+// FclWorld; docs/collision.md, "Voxel worlds").
+//
+// The occupied voxels are a bitmap. For each robot body a pair of dilated bitmaps is built once
+// (on the first query with that body, or prepare()) over cells of the same grid:
+//   maybe[c]: some centre in the closed cell c, grown by kMargin_m, puts the body on a voxel;
+//   sure[c]:  every centre in cell c puts the body on a voxel.
+// isFree reads one bit in open space (!maybe: free) and deep inside obstacles (sure: blocked);
+// only cells in the thin band between the two fall back to the exact closed-form body-vs-voxel
+// tests (mavplan/voxel_geometry.hpp) against the voxels within reach. A box whose half extents
+// are whole voxels has no band at all (its reachable set is a union of cells: maybe = sure).
+// isSegmentFree walks the cells the segment crosses (3D DDA over the dilated grid), jumping
+// across clear cubes (an L∞ distance map to the nearest maybe cell), and runs the exact tests
+// only over band runs. Answers are exact against the voxel boxes, as FCL's are, to within 1 nm
+// of contact: "free" is never wrong by more than that, nor "blocked" (docs/collision.md).
+#include <mavplan/geometry.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+namespace octomap {
+class OcTree;
+}
+
+namespace mavplan::detail {
+
+// A bitmap over an nx × ny × nz box of grid cells, rows along x packed into 64-bit words.
+struct CellBits {
+  std::int64_t nx = 0, ny = 0, nz = 0, words_per_row = 0;
+  std::vector<std::uint64_t> words;
+
+  void resize(std::int64_t x, std::int64_t y, std::int64_t z);
+  std::size_t row(std::int64_t y, std::int64_t z) const {
+    return static_cast<std::size_t>((z * ny + y) * words_per_row);
+  }
+  bool get(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return (words[row(y, z) + static_cast<std::size_t>(x >> 6)] >> (x & 63)) & 1u;
+  }
+  void set(std::int64_t x, std::int64_t y, std::int64_t z) {
+    words[row(y, z) + static_cast<std::size_t>(x >> 6)] |= std::uint64_t{1} << (x & 63);
+  }
+};
+
+class VoxelCollider {
+ public:
+  // Cells above this stay with FCL (2^30 cells: 128 MB per bitmap, three bitmaps per body).
+  static constexpr std::int64_t kMaxCells = std::int64_t{1} << 30;
+  // Slack added to `maybe` so floating-point rounding in the cell walk can never skip a cell
+  // that matters (a point a hair outside the walked cells is within this of one).
+  static constexpr double kMargin_m = 1e-6;
+
+  // The occupied leaves of `tree` (pruned leaves expanded). Null when the tree has no occupied
+  // leaf or its bounding box exceeds kMaxCells: the caller keeps FCL for it.
+  static std::unique_ptr<VoxelCollider> build(const octomap::OcTree& tree);
+
+  bool isFree(const Vec3& p, const RobotBody& body) const;
+  bool isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const;
+  // Builds the dilation for `body` now (the first query would otherwise pay for it).
+  void prepare(const RobotBody& body) const { dilationFor(body); }
+
+  double resolution() const { return res_; }
+  std::size_t occupiedCount() const { return occupied_count_; }
+
+  struct Dilation;  // the maybe/sure bitmaps of one body (voxel_collider.cpp)
+  ~VoxelCollider();
+
+ private:
+  VoxelCollider() = default;
+  const Dilation& dilationFor(const RobotBody& body) const;
+  // Exact tests against every occupied voxel whose centre key lies in [lo, hi] (clipped).
+  template <class Hit>
+  bool anyOccupiedIn(const std::int64_t lo[3], const std::int64_t hi[3], const Hit& hit) const;
+  bool exactPointHit(const Vec3& p, const RobotBody& body) const;
+  bool exactSegmentHit(const Vec3& a, const Vec3& b, const RobotBody& body) const;
+
+  double res_ = 0.1, inv_res_ = 10.0;
+  std::int64_t origin_[3] = {0, 0, 0};  // key of cell (0, 0, 0) of `occupied_`
+  CellBits occupied_;
+  std::size_t occupied_count_ = 0;
+
+  // Dilations are built under the mutex and never freed before the collider; the atomic
+  // remembers the last one used, so a planner querying with one body takes no lock.
+  mutable std::mutex dilations_mutex_;
+  mutable std::vector<std::unique_ptr<Dilation>> dilations_;
+  mutable std::atomic<const Dilation*> last_{nullptr};
+};
+
+}  // namespace mavplan::detail

@@ -1,0 +1,291 @@
+// The voxel grid collider of FclWorld (framework/src/voxel_collider.*) against the analytic
+// oracle (one box per voxel, dense sampling along segments) and against FCL's OcTree checks on
+// the same voxels (VoxelCollision::Fcl, the previous backend).
+#include "analytic_world.hpp"
+
+#include <mavplan/world.hpp>
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <thread>
+#include <vector>
+
+namespace mavplan {
+namespace {
+
+using test::AnalyticWorld;
+
+constexpr double kRes = 0.1;
+
+Vec3 randomPoint(std::mt19937& rng, double lo = 0.0, double hi = 5.0) {
+  std::uniform_real_distribution<double> u(lo, hi);
+  return Vec3(u(rng), u(rng), u(rng));
+}
+
+// Spheres, boxes of any size, and boxes whose half extents are whole voxels (the collider's
+// band-free case): a pool of 32 drawn once, since each new body costs the collider a dilation.
+RobotBody randomBody(std::mt19937& rng, int i) {
+  static const std::vector<RobotBody> pool = [] {
+    std::mt19937 draw(101);
+    std::uniform_real_distribution<double> s(0.02, 0.9);
+    std::uniform_int_distribution<int> voxels(1, 4);
+    std::vector<RobotBody> bodies;
+    for (int k = 0; k < 32; ++k) {
+      if (k % 4 == 2)
+        bodies.push_back(RobotBody::box(2 * kRes * Vec3(voxels(draw), voxels(draw), voxels(draw))));
+      else
+        bodies.push_back(k % 2 ? RobotBody::sphere(0.5 * s(draw))
+                               : RobotBody::box(Vec3(s(draw), s(draw), s(draw))));
+    }
+    return bodies;
+  }();
+  std::uniform_int_distribution<int> pick(0, 7);
+  return pool[static_cast<std::size_t>(4 * pick(rng) + i % 4)];
+}
+
+// Voxel points of a few solid blobs (pruned into big leaves), scattered single voxels and a
+// wall one voxel thick, inside [0, 5]^3.
+std::vector<Vec3> voxelScene(std::mt19937& rng) {
+  std::vector<Vec3> points;
+  std::uniform_real_distribution<double> pos(0.5, 4.5), size(0.1, 0.6);
+  for (int blob = 0; blob < 6; ++blob) {
+    const Vec3 c(pos(rng), pos(rng), pos(rng));
+    const Vec3 half(size(rng), size(rng), size(rng));
+    for (double x = c.x() - half.x(); x <= c.x() + half.x(); x += kRes)
+      for (double y = c.y() - half.y(); y <= c.y() + half.y(); y += kRes)
+        for (double z = c.z() - half.z(); z <= c.z() + half.z(); z += kRes) points.emplace_back(x, y, z);
+  }
+  for (int i = 0; i < 60; ++i) points.push_back(randomPoint(rng, 0.3, 4.7));
+  for (double y = 1.0; y < 4.0; y += kRes)
+    for (double z = 1.0; z < 3.0; z += kRes) points.emplace_back(2.55, y, z);  // x in [2.5, 2.6)
+  return points;
+}
+
+struct VoxelTwin {
+  std::shared_ptr<FclWorld> grid = std::make_shared<FclWorld>(kRes);
+  std::shared_ptr<FclWorld> fcl = std::make_shared<FclWorld>(kRes);
+  AnalyticWorld truth;
+  explicit VoxelTwin(const std::vector<Vec3>& points) {
+    grid->addVoxels(points, kRes, "scene");
+    fcl->addVoxels(points, kRes, "scene");
+    fcl->setVoxelCollision(VoxelCollision::Fcl);
+    truth.addVoxelCloud(points, kRes);
+  }
+};
+
+TEST(VoxelCollision, GridIsTheDefault) {
+  FclWorld world(kRes);
+  EXPECT_EQ(world.voxelCollision(), VoxelCollision::Grid);
+}
+
+TEST(VoxelCollision, PointChecksAgreeWithTheOracleAndWithFcl) {
+  std::mt19937 rng(7);
+  const VoxelTwin t(voxelScene(rng));
+  int decided_free = 0, decided_hit = 0;
+  for (int i = 0; i < 6000; ++i) {
+    const Vec3 p = randomPoint(rng);
+    const RobotBody body = randomBody(rng, i);
+    const double c = t.truth.clearance(p, body);
+    if (std::abs(c) < 1e-9) continue;  // touching (below 1 nm): either answer is fine
+    const bool free = t.grid->isFree(p, body);
+    ASSERT_EQ(free, c > 0.0) << p.transpose() << " clearance " << c << " body " << body.boundingRadius();
+    if (std::abs(c) > 1e-6) ASSERT_EQ(free, t.fcl->isFree(p, body)) << p.transpose();
+    (c > 0.0 ? decided_free : decided_hit)++;
+  }
+  EXPECT_GT(decided_free, 500);
+  EXPECT_GT(decided_hit, 500);
+}
+
+// The grid's segment checks are exact for both bodies: nothing that sampling sees collide is
+// called free, and everything clear by more than the sampling step is called free (FCL's box
+// sweep is only conservative within a margin; the grid has none).
+TEST(VoxelCollision, SegmentChecksAgreeWithDenseSampling) {
+  std::mt19937 rng(11);
+  const VoxelTwin t(voxelScene(rng));
+  const double step = 1e-3;
+  int must_free = 0, must_hit = 0;
+  std::uniform_real_distribution<double> len(0.05, 2.0);
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 a = randomPoint(rng);
+    const Vec3 b = a + randomPoint(rng, -1.0, 1.0).normalized() * len(rng);
+    const RobotBody body = randomBody(rng, i);
+    const double sampled = t.truth.segmentClearance(a, b, body, step);
+    const bool free = t.grid->isSegmentFree(a, b, body);
+    if (sampled < -1e-9) {
+      ASSERT_FALSE(free) << "a " << a.transpose() << " b " << b.transpose() << " clearance " << sampled;
+      ++must_hit;
+    } else if (sampled > 0.5 * step) {
+      ASSERT_TRUE(free) << "a " << a.transpose() << " b " << b.transpose() << " clearance " << sampled;
+      ++must_free;
+    }
+    if (body.shape == RobotBody::Shape::Sphere && std::abs(sampled) > 1e-3)
+      ASSERT_EQ(free, t.fcl->isSegmentFree(a, b, body));
+    if (t.fcl->isSegmentFree(a, b, body)) ASSERT_TRUE(free) << "FCL calls it free, the grid must too";
+  }
+  EXPECT_GT(must_free, 100);
+  EXPECT_GT(must_hit, 100);
+  std::printf("segments: %d must be free, %d must hit\n", must_free, must_hit);
+}
+
+// Segments shifted until they graze a voxel (clearance within ±4 mm): where a cell walk that
+// skipped a cell or a band test that looked at too few voxels would fail first.
+TEST(VoxelCollision, GrazingSegmentsAreNeverCalledFreeWhenTheyTouch) {
+  std::mt19937 rng(13);
+  const VoxelTwin t(voxelScene(rng));
+  const double step = 1e-3;
+  std::uniform_real_distribution<double> len(0.2, 2.0), target(-0.004, 0.004);
+  int grazing = 0, must_hit = 0, must_free = 0;
+  for (int i = 0; i < 300; ++i) {
+    Vec3 a = randomPoint(rng, 0.5, 4.5);
+    Vec3 b = a + randomPoint(rng, -1.0, 1.0).normalized() * len(rng);
+    const RobotBody body = randomBody(rng, i);
+    const double goal = target(rng);
+    for (int iter = 0; iter < 4; ++iter) {
+      const auto check = t.truth.checkPath({a, b}, body, step);
+      if (!std::isfinite(check.min_clearance)) break;
+      const Vec3 towards = t.truth.nearestPoint(check.worst) - check.worst;
+      if (towards.norm() < 1e-9) break;
+      const Vec3 shift = towards.normalized() * (check.min_clearance - goal);
+      a += shift;
+      b += shift;
+    }
+    const double sampled = t.truth.segmentClearance(a, b, body, step);
+    if (std::abs(sampled) < 0.01) ++grazing;
+    const bool free = t.grid->isSegmentFree(a, b, body);
+    if (sampled < -1e-9) {
+      ASSERT_FALSE(free) << "a " << a.transpose() << " b " << b.transpose() << " clearance " << sampled;
+      ++must_hit;
+    } else if (sampled > 0.5 * step) {
+      ASSERT_TRUE(free) << "a " << a.transpose() << " b " << b.transpose() << " clearance " << sampled;
+      ++must_free;
+    }
+  }
+  std::printf("grazing: %d within 1 cm, %d must hit, %d must be free\n", grazing, must_hit, must_free);
+  EXPECT_GT(grazing, 100);
+  EXPECT_GT(must_hit, 50);
+}
+
+// A wall one voxel thick between two free endpoints, crossed at many angles by both bodies.
+TEST(VoxelCollision, ThinWallIsNeverCrossed) {
+  std::vector<Vec3> wall;
+  for (double y = -2.0; y < 2.0; y += kRes)
+    for (double z = -2.0; z < 2.0; z += kRes) wall.emplace_back(0.05, y + 0.05, z + 0.05);
+  FclWorld world(kRes);
+  world.addVoxels(wall, kRes);
+  int crossings = 0;
+  for (const RobotBody& body : {RobotBody::sphere(0.01), RobotBody::sphere(0.2),
+                                RobotBody::box(Vec3(0.02, 0.3, 0.1)), RobotBody::box(Vec3(0.4, 0.4, 0.4))})
+    for (int k = 0; k < 24; ++k) {
+      const double angle = -1.2 + 2.4 * k / 23.0;
+      const Vec3 dir(std::cos(angle), std::sin(angle) * 0.6, std::sin(angle) * 0.3);
+      const Vec3 a = Vec3(0.05, 0.013, -0.021) - dir, b = Vec3(0.05, 0.013, -0.021) + dir;
+      ASSERT_TRUE(world.isFree(a, body) && world.isFree(b, body));
+      EXPECT_FALSE(world.isSegmentFree(a, b, body)) << "angle " << angle;
+      ++crossings;
+    }
+  EXPECT_EQ(crossings, 96);
+}
+
+TEST(VoxelCollision, PrunedLeavesAndObservedFreeVoxels) {
+  auto tree = std::make_shared<octomap::OcTree>(kRes);
+  for (double x = 0.05; x < 0.8; x += kRes)  // an 8^3 block: prunes into one 0.8 m leaf
+    for (double y = 0.05; y < 0.8; y += kRes)
+      for (double z = 0.05; z < 0.8; z += kRes) tree->updateNode(octomap::point3d(x, y, z), true);
+  tree->updateNode(octomap::point3d(2.05f, 2.05f, 2.05f), false);  // observed free: not an obstacle
+  tree->updateInnerOccupancy();
+  tree->prune();
+  ASSERT_LT(tree->getNumLeafNodes(), 10u);
+  FclWorld world(kRes);
+  world.addOctree(tree);
+  const RobotBody tiny = RobotBody::sphere(0.001);
+  EXPECT_FALSE(world.isFree(Vec3(0.4, 0.4, 0.4), tiny));
+  EXPECT_FALSE(world.isFree(Vec3(0.79, 0.01, 0.5), tiny));
+  EXPECT_TRUE(world.isFree(Vec3(0.802, 0.4, 0.4), tiny));
+  EXPECT_TRUE(world.isFree(Vec3(2.05, 2.05, 2.05), tiny));
+  EXPECT_FALSE(world.isSegmentFree(Vec3(-1, 0.4, 0.4), Vec3(2, 0.4, 0.4), tiny));
+  EXPECT_TRUE(world.isSegmentFree(Vec3(-1, 0.4, 0.9), Vec3(2, 0.4, 0.9), RobotBody::sphere(0.099)));
+  EXPECT_FALSE(world.isSegmentFree(Vec3(-1, 0.4, 0.9), Vec3(2, 0.4, 0.9), RobotBody::sphere(0.101)));
+  EXPECT_TRUE(world.isSegmentFree(Vec3(-1, 0.4, 0.95), Vec3(2, 0.4, 0.95), RobotBody::box(Vec3(1, 1, 0.29))));
+  EXPECT_FALSE(
+      world.isSegmentFree(Vec3(-1, 0.4, 0.95), Vec3(2, 0.4, 0.95), RobotBody::box(Vec3(1, 1, 0.31))));
+}
+
+// Voxels kilometres apart make a bounding box too large for a grid: FCL answers them instead,
+// with the same results.
+TEST(VoxelCollision, HugeExtentFallsBackToFcl) {
+  FclWorld world(kRes);
+  world.addVoxels({Vec3(0.05, 0.05, 0.05), Vec3(3000.05, 3000.05, 3000.05)}, kRes);
+  const RobotBody ball = RobotBody::sphere(0.2);
+  EXPECT_FALSE(world.isFree(Vec3(0.2, 0.05, 0.05), ball));
+  EXPECT_TRUE(world.isFree(Vec3(0.4, 0.05, 0.05), ball));
+  EXPECT_FALSE(world.isFree(Vec3(3000.2, 3000.05, 3000.05), ball));
+  EXPECT_FALSE(world.isSegmentFree(Vec3(-1, 0.05, 0.05), Vec3(1, 0.05, 0.05), ball));
+}
+
+// Points and segments kilometres away from the voxels, and non-finite ones.
+TEST(VoxelCollision, QueriesFarAwayAndNonFinite) {
+  FclWorld world(kRes);
+  world.addVoxels({Vec3(0.05, 0.05, 0.05)}, kRes);
+  const RobotBody ball = RobotBody::sphere(0.2);
+  const double nan = std::nan("");
+  EXPECT_TRUE(world.isFree(Vec3(1e6, -1e6, 0), ball));
+  EXPECT_TRUE(world.isSegmentFree(Vec3(1e6, 0, 0), Vec3(-1e6, 5, 0), ball));
+  EXPECT_FALSE(world.isSegmentFree(Vec3(1e6, 0.05, 0.05), Vec3(-1e6, 0.05, 0.05), ball));
+  EXPECT_FALSE(world.isFree(Vec3(nan, 0, 0), ball));
+  EXPECT_FALSE(world.isSegmentFree(Vec3(0, 0, 0), Vec3(nan, 0, 0), ball));
+  EXPECT_FALSE(world.isSegmentFree(Vec3(0, 0, 0), Vec3(1e300, 0, 0), ball));
+}
+
+// Primitives and voxels in one world: each answered by its own backend, both respected.
+TEST(VoxelCollision, PrimitivesBesideVoxels) {
+  FclWorld world(kRes);
+  world.addVoxels({Vec3(0.05, 0.05, 0.05)}, kRes);
+  world.addBox(Vec3(3, 0, 0), Vec3(0.2, 0.2, 0.2));
+  const RobotBody ball = RobotBody::sphere(0.2);
+  EXPECT_FALSE(world.isFree(Vec3(0.2, 0.05, 0.05), ball));
+  EXPECT_FALSE(world.isFree(Vec3(3.2, 0, 0), ball));
+  EXPECT_TRUE(world.isFree(Vec3(1.5, 0, 0), ball));
+  EXPECT_FALSE(world.isSegmentFree(Vec3(1.5, 0, 0), Vec3(4, 0, 0), ball));
+  EXPECT_FALSE(world.isSegmentFree(Vec3(1.5, 0, 0), Vec3(4, 0, 0), RobotBody::box(Vec3(0.3, 0.3, 0.3))));
+  EXPECT_TRUE(world.isSegmentFree(Vec3(1.5, 0, 0), Vec3(2.5, 0, 0), ball));
+}
+
+// Several threads, two bodies each, racing the lazy build of the grid and of both dilations
+// (run under MAVPLAN_SANITIZE=thread too): every answer equals the serial one.
+TEST(VoxelCollision, ConcurrentQueriesWithSeveralBodies) {
+  std::mt19937 rng(17);
+  const auto points = voxelScene(rng);
+  FclWorld serial(kRes), shared(kRes);
+  serial.addVoxels(points, kRes);
+  shared.addVoxels(points, kRes);
+  const RobotBody bodies[] = {RobotBody::sphere(0.3), RobotBody::box(Vec3(0.5, 0.4, 0.3))};
+  std::vector<Vec3> from, to;
+  for (int i = 0; i < 400; ++i) {
+    from.push_back(randomPoint(rng));
+    to.push_back(randomPoint(rng));
+  }
+  std::vector<char> expected(from.size());
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    const RobotBody& body = bodies[i % 2];
+    expected[i] = serial.isFree(from[i], body) && serial.isSegmentFree(from[i], to[i], body);
+  }
+  std::vector<std::vector<char>> got(4, std::vector<char>(from.size()));
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < got.size(); ++k)
+    threads.emplace_back([&, k] {
+      for (std::size_t n = 0; n < from.size(); ++n) {
+        const std::size_t i = (n + 101 * k) % from.size();  // each thread starts elsewhere
+        const RobotBody& body = bodies[i % 2];
+        got[k][i] = shared.isFree(from[i], body) && shared.isSegmentFree(from[i], to[i], body);
+      }
+    });
+  for (auto& t : threads) t.join();
+  for (const auto& g : got) EXPECT_EQ(g, expected);
+}
+
+}  // namespace
+}  // namespace mavplan
