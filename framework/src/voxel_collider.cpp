@@ -390,16 +390,21 @@ bool VoxelCollider::exactSegmentHit(const Vec3& a, const Vec3& b, const RobotBod
 
 bool VoxelCollider::isFree(const Vec3& p, const RobotBody& body) const {
   if (!p.allFinite()) return false;
-  if ((p.array().abs() * inv_res_ > kKeyLimit).any()) return true;  // far beyond any voxel
   const Dilation& d = dilationFor(body);
+  // Cell coordinates as doubles first: outside the grid is free, checked before the integer
+  // conversion (so a far coordinate never overflows it).
   std::int64_t k[3];
   const std::int64_t n[3] = {d.maybe.nx, d.maybe.ny, d.maybe.nz};
   for (int i = 0; i < 3; ++i) {
-    k[i] = static_cast<std::int64_t>(std::floor(p[i] * inv_res_)) - d.origin[i];
-    if (k[i] < 0 || k[i] >= n[i]) return true;  // no centre out here reaches a voxel
+    const double u = std::floor(p[i] * inv_res_) - static_cast<double>(d.origin[i]);
+    if (!(u >= 0.0 && u < static_cast<double>(n[i]))) return true;  // no centre here reaches a voxel
+    k[i] = static_cast<std::int64_t>(u);
   }
-  if (!d.maybe.get(k[0], k[1], k[2])) return true;
-  if (d.sure.get(k[0], k[1], k[2])) return false;
+  // maybe and sure share one layout: one word index for both.
+  const std::size_t word = d.maybe.row(k[1], k[2]) + static_cast<std::size_t>(k[0] >> 6);
+  const std::uint64_t bit = std::uint64_t{1} << (k[0] & 63);
+  if (!(d.maybe.words[word] & bit)) return true;
+  if (d.sure.words[word] & bit) return false;
   return !exactPointHit(p, body);
 }
 
