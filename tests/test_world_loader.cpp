@@ -322,7 +322,12 @@ TEST(WorldLoaderErrors, BoundsAndTopLevelErrors) {
       {"unknown top-level key",
        kBounds + "obstacle:\n  - {type: box, center: [1, 1, 1], size: [1, 1, 1]}\n",
        "obstacle:",
-       {"obstacle: unknown key; accepted: bounds, resolution_m, obstacles, octomap, point_cloud"}},
+       {"obstacle: unknown key; accepted: bounds, resolution_m, obstacles, octomap, point_cloud, "
+        "voxel_collision"}},
+      {"unknown voxel collision mode",
+       kBounds + "voxel_collision: octree\n",
+       "voxel_collision",
+       {"voxel_collision: unknown value 'octree'; accepted: grid, fcl"}},
       {"negative resolution",
        kBounds + "resolution_m: -0.1\n",
        "resolution_m",
@@ -504,6 +509,15 @@ TEST(ExampleProblems, BoxesWorldFileLoadsOnItsOwn) {
   EXPECT_EQ(world.obstacles->obstacleCount(), 5u);
   EXPECT_DOUBLE_EQ(world.obstacles->resolution_m(), 0.1);
   EXPECT_EQ(world.bounds.max, Vec3(10, 10, 10));
+}
+
+TEST(WorldLoader, VoxelCollisionModeIsRead) {
+  const std::string bounds = "bounds: {min: [0, 0, 0], max: [10, 10, 10]}\n";
+  const auto grid = loadWorldFile(test::writeTestFile("voxel_mode_default.yaml", bounds));
+  EXPECT_EQ(grid.obstacles->voxelCollision(), VoxelCollision::Grid);
+  const auto fcl =
+      loadWorldFile(test::writeTestFile("voxel_mode_fcl.yaml", bounds + "voxel_collision: fcl\n"));
+  EXPECT_EQ(fcl.obstacles->voxelCollision(), VoxelCollision::Fcl);
 }
 
 }  // namespace
