@@ -51,12 +51,11 @@ struct Obstacle {
   std::string name;
   std::size_t index = 0;
   Vec3 center = Vec3::Zero();
-  Vec3 half_size = Vec3::Zero();                    // Box
-  double radius = 0.0;                              // Sphere, Cylinder
-  double half_height = 0.0;                         // Cylinder
-  std::shared_ptr<const octomap::OcTree> tree;      // Octree, Voxels
-  const detail::VoxelCollider* collider = nullptr;  // set when the grid answers its collisions
-  std::unique_ptr<fcl::CollisionObjectd> object;    // null for an empty octree
+  Vec3 half_size = Vec3::Zero();                  // Box
+  double radius = 0.0;                            // Sphere, Cylinder
+  double half_height = 0.0;                       // Cylinder
+  std::shared_ptr<const octomap::OcTree> tree;    // Octree, Voxels
+  std::unique_ptr<fcl::CollisionObjectd> object;  // null for an empty octree
 };
 
 fcl::Transform3d translation(const Vec3& p) {
@@ -243,17 +242,17 @@ struct FclWorld::Impl {
     std::vector<fcl::CollisionObjectd*> all, rest;
     colliders.clear();
     for (const auto& o : obstacles) {
-      o->collider = nullptr;
+      bool on_grid = false;
       if (o->tree && voxel_collision == VoxelCollision::Grid) {
         // Null for an empty tree (nothing to hit) or one too large for a grid (FCL keeps it).
         if (auto c = detail::VoxelCollider::build(*o->tree)) {
-          o->collider = c.get();
           colliders.push_back(std::move(c));
+          on_grid = true;
         }
       }
       if (!o->object) continue;
       all.push_back(o->object.get());
-      if (o->collider == nullptr) rest.push_back(o->object.get());
+      if (!on_grid) rest.push_back(o->object.get());
     }
     manager.clear();
     manager.registerObjects(all);  // top-down build of a balanced tree
