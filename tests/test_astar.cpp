@@ -8,6 +8,7 @@
 #include <mavplan/world.hpp>
 #include <mavplan/world_loader.hpp>
 
+#include <octomap/OcTree.h>
 #include <ompl/base/Planner.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -404,6 +405,130 @@ TEST(AStar, ReparentedNodeIsPushedAgainNotClosed) {
   expectGoodPath(r, s, start, goal);
   EXPECT_NEAR(latticeOptimum(s, {8, 8, 3}, {6, 3, 0}, {2, 1, 2}), kSqrt3 + 2 * kSqrt2 + 1, 1e-9);
   EXPECT_NEAR(pathLength(r.path), kSqrt3 + 2 * kSqrt2 + 1, 1e-9);
+}
+
+// Voxel worlds: the planner reads the grid collider's bitmaps (BodyOccupancyGrid) instead of
+// calling isFree per cell and skips the swept check of moves inside clear voxels. Its lengths
+// must equal the eager Dijkstra's over isFree / isSegmentFree, and equal A*'s on the same
+// voxels checked by FCL (no grid view), for boxes with whole-voxel half extents (no band) and
+// for spheres and odd boxes (a band of cells only isFree can answer).
+TEST(AStar, GridViewOnVoxelWorldsGivesTheSameOptimum) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double res = 0.25;
+  const std::array<int, 3> n{12, 12, 4};
+  int solved = 0, viewed = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    auto tree = std::make_shared<octomap::OcTree>(res);
+    for (int k = 0; k < 40; ++k) {  // vertical runs of voxels, some a column, some a stub
+      const double x = (int(rng() % n[0]) + 0.5) * res, y = (int(rng() % n[1]) + 0.5) * res;
+      const int top = 1 + int(rng() % n[2]);
+      for (int z = 0; z < top; ++z) tree->updateNode(octomap::point3d(x, y, (z + 0.5) * res), true);
+    }
+    tree->updateInnerOccupancy();
+    const RobotBody body =
+        trial % 3 == 0 ? RobotBody::box(Vec3(2 * res, 2 * res, 2 * res))  // no band
+        : trial % 3 == 1
+            ? RobotBody::sphere(0.05 + 0.2 * unit(rng))
+            : RobotBody::box(Vec3(0.1 + 0.4 * unit(rng), 0.1 + 0.4 * unit(rng), 0.1 + 0.3 * unit(rng)));
+    Aabb b;
+    b.max = Vec3(n[0] * res, n[1] * res, n[2] * res);
+    Scene grid(b, res, body), fcl(b, res, body);
+    grid.world->addOctree(tree);
+    fcl.world->addOctree(tree);
+    fcl.world->setVoxelCollision(VoxelCollision::Fcl);
+    ASSERT_TRUE(grid.world->occupancyGrid(body).has_value()) << "trial " << trial;
+    ASSERT_FALSE(fcl.world->occupancyGrid(body).has_value()) << "trial " << trial;
+    ++viewed;
+    auto centre = [&](const std::array<int, 3>& c) -> Vec3 {
+      return Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5) * res;
+    };
+    auto randomFreeCell = [&]() -> std::optional<std::array<int, 3>> {
+      for (int attempt = 0; attempt < 1000; ++attempt) {
+        const std::array<int, 3> c{int(rng() % n[0]), int(rng() % n[1]), int(rng() % n[2])};
+        if (grid.world->isFree(centre(c), body)) return c;
+      }
+      return std::nullopt;
+    };
+    const auto from = randomFreeCell(), to = randomFreeCell();
+    if (!from || !to || *from == *to) continue;
+    // The eager Dijkstra works in cells: the grid world's queries, scaled by the resolution.
+    struct Scaled : ObstacleQuery {
+      const ObstacleQuery& w;
+      double r;
+      Scaled(const ObstacleQuery& world, double res_m) : w(world), r(res_m) {}
+      bool isFree(const Vec3& p, const RobotBody& bd) const override { return w.isFree(p * r, bd); }
+      bool isSegmentFree(const Vec3& a, const Vec3& c, const RobotBody& bd) const override {
+        return w.isSegmentFree(a * r, c * r, bd);
+      }
+      double clearance(const Vec3& p, const RobotBody& bd) const override { return w.clearance(p * r, bd); }
+      std::optional<NearestObstacle> nearestObstacle(const Vec3& p) const override {
+        return w.nearestObstacle(p * r);
+      }
+      std::vector<Vec3> obstaclesWithin(const Vec3& c, double rad) const override {
+        return w.obstaclesWithin(c * r, rad * r);
+      }
+      double resolution_m() const override { return 1.0; }
+    };
+    const double optimum = [&] {
+      const Scaled scaled(*grid.world, res);
+      auto inside = [&](const std::array<int, 3>& c) {
+        for (int a = 0; a < 3; ++a)
+          if (c[a] < 0 || c[a] >= n[a]) return false;
+        return true;
+      };
+      auto mid = [](const std::array<int, 3>& c) -> Vec3 { return Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5); };
+      auto free = [&](const std::array<int, 3>& c) { return inside(c) && scaled.isFree(mid(c), body); };
+      std::map<std::array<int, 3>, double> dist{{*from, 0.0}};
+      using Item = std::pair<double, std::array<int, 3>>;
+      std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+      open.push({0.0, *from});
+      while (!open.empty()) {
+        const auto [d, u] = open.top();
+        open.pop();
+        if (u == *to) return d * res;
+        if (d > dist[u]) continue;
+        for (int dx = -1; dx <= 1; ++dx)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dz = -1; dz <= 1; ++dz) {
+              const std::array<int, 3> v{u[0] + dx, u[1] + dy, u[2] + dz};
+              if (v == u) continue;
+              bool cube_free = true;
+              for (int cx : {0, dx})
+                for (int cy : {0, dy})
+                  for (int cz : {0, dz}) cube_free = cube_free && free({u[0] + cx, u[1] + cy, u[2] + cz});
+              if (!cube_free || !scaled.isSegmentFree(mid(u), mid(v), body)) continue;
+              const double nd = d + std::sqrt(double(dx * dx + dy * dy + dz * dz));
+              if (auto it = dist.find(v); it == dist.end() || nd < it->second)
+                dist[v] = nd, open.push({nd, v});
+            }
+      }
+      return std::numeric_limits<double>::infinity();
+    }();
+    const Vec3 start = centre(*from), goal = centre(*to);
+    const Attempt on_grid = solve(grid, start, goal), on_fcl = solve(fcl, start, goal);
+    if (std::isinf(optimum)) {
+      EXPECT_NE(on_grid.status, ob::PlannerStatus::EXACT_SOLUTION) << "trial " << trial;
+      EXPECT_NE(on_fcl.status, ob::PlannerStatus::EXACT_SOLUTION) << "trial " << trial;
+      continue;
+    }
+    ++solved;
+    ASSERT_EQ(on_grid.status, ob::PlannerStatus::EXACT_SOLUTION)
+        << "trial " << trial << ": " << on_grid.reason;
+    EXPECT_NEAR(pathLength(on_grid.path), optimum, 1e-7) << "trial " << trial;
+    // Every edge of the grid-view path is free by FCL on the same voxels.
+    for (std::size_t i = 1; i < on_grid.path.size(); ++i)
+      EXPECT_TRUE(fcl.world->isSegmentFree(on_grid.path[i - 1], on_grid.path[i], body)) << "trial " << trial;
+    // FCL is conservative for boxes (its sweep is covered by boxes): never shorter than the grid's.
+    if (on_fcl.status == ob::PlannerStatus::EXACT_SOLUTION) {
+      EXPECT_GE(pathLength(on_fcl.path), optimum - 1e-7) << "trial " << trial;
+      if (body.shape == RobotBody::Shape::Sphere) {
+        EXPECT_NEAR(pathLength(on_fcl.path), optimum, 1e-7) << "trial " << trial;
+      }
+    }
+  }
+  EXPECT_EQ(viewed, 60);
+  EXPECT_GT(solved, 35);
 }
 
 // End to end through a registry file and plan(), on every example problem.

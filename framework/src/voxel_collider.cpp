@@ -388,6 +388,20 @@ bool VoxelCollider::exactSegmentHit(const Vec3& a, const Vec3& b, const RobotBod
       lo, hi, [&](const Vec3& c) { return maps::sqDistSegmentAabb(a, b, c - grow, c + grow) <= 0.0; });
 }
 
+BodyOccupancyGrid VoxelCollider::occupancyGrid(const RobotBody& body) const {
+  const Dilation& d = dilationFor(body);
+  BodyOccupancyGrid g;
+  g.resolution_m = res_;
+  for (int i = 0; i < 3; ++i) g.origin_m[i] = static_cast<double>(d.origin[i]) * res_;
+  g.size[0] = d.maybe.nx;
+  g.size[1] = d.maybe.ny;
+  g.size[2] = d.maybe.nz;
+  g.words_per_row = d.maybe.words_per_row;
+  g.maybe = d.maybe.words.data();
+  g.sure = d.sure.words.data();
+  return g;
+}
+
 bool VoxelCollider::isFree(const Vec3& p, const RobotBody& body) const {
   if (!p.allFinite()) return false;
   const Dilation& d = dilationFor(body);

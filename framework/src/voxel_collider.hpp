@@ -15,6 +15,7 @@
 // only over band runs. Answers are exact against the voxel boxes, as FCL's are, to within 1 nm
 // of contact: "free" is never wrong by more than that, nor "blocked" (docs/collision.md).
 #include <mavplan/geometry.hpp>
+#include <mavplan/obstacle_query.hpp>
 
 #include <atomic>
 #include <cstdint>
@@ -61,6 +62,9 @@ class VoxelCollider {
   bool isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const;
   // Builds the dilation for `body` now (the first query would otherwise pay for it).
   void prepare(const RobotBody& body) const { dilationFor(body); }
+  // The maybe / sure bitmaps of `body` as a grid view (built now if needed); valid while the
+  // collider lives (dilations are never freed before it).
+  BodyOccupancyGrid occupancyGrid(const RobotBody& body) const;
 
   double resolution() const { return res_; }
   std::size_t occupiedCount() const { return occupied_count_; }

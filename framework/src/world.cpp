@@ -438,6 +438,12 @@ void FclWorld::prepare(const RobotBody& body) const {
   for (const auto& c : impl_->colliders) c->prepare(body);
 }
 
+std::optional<BodyOccupancyGrid> FclWorld::occupancyGrid(const RobotBody& body) const {
+  impl_->broadphase();
+  if (impl_->colliders.size() != 1 || impl_->check_count != 0) return std::nullopt;
+  return impl_->colliders.front()->occupancyGrid(body);
+}
+
 bool FclWorld::isFree(const Vec3& position, const RobotBody& body) const {
   if (!position.allFinite()) return false;  // FCL's answer for NaN is arbitrary; never call it free
   impl_->broadphase();

@@ -16,7 +16,6 @@
 #include <memory>
 #include <new>
 #include <optional>
-#include <queue>
 #include <sstream>
 #include <tuple>
 #include <type_traits>
@@ -29,9 +28,17 @@ namespace ob = ompl::base;
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kSqrt2 = 1.4142135623730951;
-constexpr double kSqrt3 = 1.7320508075688772;
+// Path costs are integers: lengths in units of 2^-28 lattice cells, each move's length rounded
+// once (error < 2^-29 cells a move, so among paths of n moves the one returned is at most
+// n * 2^-28 cells longer than the real optimum: 4e-7 cells for 100 moves). Integer costs make
+// ties exact (the heuristic's f-plateaus are real plateaus) and let the open list be a radix
+// queue. 2^28 leaves 2^35 moves of headroom in 64 bits, beyond any expansion limit.
+using Cost = std::uint64_t;
+constexpr double kCostUnitsPerCell = 268435456.0;  // 2^28
+constexpr Cost kInfCost = std::numeric_limits<Cost>::max();
+constexpr Cost kStraight = 268435456;  // 1 cell
+const Cost kFaceDiagonal = static_cast<Cost>(std::llround(std::sqrt(2.0) * kCostUnitsPerCell));
+const Cost kCubeDiagonal = static_cast<Cost>(std::llround(std::sqrt(3.0) * kCostUnitsPerCell));
 // Up to this many lattice nodes the per-node data is one dense array (16 bytes a node: 64 MiB
 // at the limit, a 10 m cube at 0.1 m takes 16 MiB); above it, a hash map of the nodes touched.
 constexpr std::uint64_t kDenseNodeLimit = std::uint64_t{1} << 22;
@@ -45,7 +52,7 @@ Cell minus(const Cell& a, const Cell& b) { return {a[0] - b[0], a[1] - b[1], a[2
 // The 26 moves, ordered so that the opposite of move d is move 25 - d.
 struct Moves {
   std::array<Cell, 26> offset;
-  std::array<double, 26> length;  // in cells: 1, sqrt 2 or sqrt 3
+  std::array<Cost, 26> cost;  // 1, sqrt 2 or sqrt 3 cells, in Cost units
   // The voxels of the move's bounding cube (2 for a straight move, 4 or 8 for a diagonal),
   // endpoints included, as bits (x+1) + 3 (y+1) + 9 (z+1) of the 3x3x3 block around the
   // source. All must be free: no corner cutting.
@@ -58,7 +65,8 @@ struct Moves {
         for (int x = -1; x <= 1; ++x) {
           if (x == 0 && y == 0 && z == 0) continue;
           offset[d] = {x, y, z};
-          length[d] = std::sqrt(static_cast<double>(std::abs(x) + std::abs(y) + std::abs(z)));
+          const int axes = std::abs(x) + std::abs(y) + std::abs(z);
+          cost[d] = axes == 1 ? kStraight : axes == 2 ? kFaceDiagonal : kCubeDiagonal;
           std::uint32_t bits = 0;
           for (int cz = std::min(0, z); cz <= std::max(0, z); ++cz)
             for (int cy = std::min(0, y); cy <= std::max(0, y); ++cy)
@@ -109,33 +117,96 @@ struct Lattice {
                                       size[a] - 1);
     return c;
   }
-  // The exact 26-connected lattice distance without obstacles: admissible and consistent
-  // (it is a shortest-path metric of a supergraph), and tighter than the Euclidean distance.
-  double heuristic(const Cell& a, const Cell& b) const {
-    std::array<std::int64_t, 3> d{std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])};
-    std::sort(d.begin(), d.end(), std::greater<>());
-    return res * (kSqrt3 * d[2] + kSqrt2 * (d[1] - d[2]) + (d[0] - d[1]));
+  // The exact 26-connected lattice distance without obstacles, in the same integer move costs:
+  // admissible and consistent (it is the shortest-path metric of a supergraph: with these
+  // costs, cube diagonals first, then face diagonals, then straight moves is a shortest
+  // obstacle-free path), and tighter than the Euclidean distance.
+  static Cost heuristic(const Cell& a, const Cell& b) {
+    const std::int64_t x = std::abs(a[0] - b[0]), y = std::abs(a[1] - b[1]), z = std::abs(a[2] - b[2]);
+    const std::int64_t hi = std::max({x, y, z}), lo = std::min({x, y, z}), mid = x + y + z - hi - lo;
+    return kCubeDiagonal * static_cast<Cost>(lo) + kFaceDiagonal * static_cast<Cost>(mid - lo) +
+           kStraight * static_cast<Cost>(hi - mid);
   }
 };
 
 enum : std::uint8_t { kKnown = 1, kFree = 2, kClosed = 4, kEdgeValid = 8 };
 
+// The 3x3x3 block around a node, one bit per cell as in Moves::cube.
+struct Block {
+  std::uint32_t free = 0;   // the node there is free (outside the lattice: not)
+  std::uint32_t clear = 0;  // the body anywhere in that voxel is free (BodyOccupancyGrid::clear)
+};
+
+// The obstacle query's occupancy grid, when its cells are exactly the lattice's voxels: lattice
+// cell c is grid cell c + offset.
+struct GridView {
+  BodyOccupancyGrid grid;
+  Cell offset{0, 0, 0};
+};
+
+// A grid view usable for `lattice`: same spacing and voxel borders to well within the grid's
+// 1 µm "maybe" margin, so "clear" for a grid cell holds for the whole lattice voxel.
+std::optional<GridView> alignedView(const Lattice& lattice, const ObstacleQuery& obstacles,
+                                    const RobotBody& body) {
+  std::optional<BodyOccupancyGrid> grid = obstacles.occupancyGrid(body);
+  if (!grid || std::abs(grid->resolution_m - lattice.res) > 1e-12 * lattice.res) return std::nullopt;
+  GridView view{*grid, {0, 0, 0}};
+  for (int a = 0; a < 3; ++a) {
+    const double cells = (lattice.origin[a] - grid->origin_m[a]) / lattice.res;
+    const double whole = std::round(cells);
+    if (std::abs(cells - whole) * lattice.res > 1e-9 || std::abs(whole) > 1e15) return std::nullopt;
+    view.offset[a] = static_cast<std::int64_t>(whole);
+  }
+  return view;
+}
+
 struct Node {
-  double g = kInf;
+  Cost g = kInfCost;
   std::int8_t parent = -1;  // the move from the parent to this node
   std::uint8_t flags = 0;   // freeness cache (kKnown, kFree) and search state
 };
 static_assert(std::is_trivially_destructible_v<Node>, "dense nodes are released with free()");
 
-struct Entry {
-  double f, g;
-  std::uint64_t index;
-};
+// The open list: a radix heap (Ahuja, Mehlhorn, Orlin, Tarjan 1990) on f, which a consistent
+// heuristic with exact integer costs makes monotone (no entry is ever pushed below the last f
+// popped). Bucket 0 holds the entries whose f equals the last popped f, taken last in first
+// out: among equal f the most recently reached node, which on a plateau walks on towards the
+// goal instead of widening the whole plateau. Push is O(1); an entry moves down at most 64
+// buckets over its life. Stale entries stay in (lazy deletion) and are skipped when popped.
+class RadixQueue {
+ public:
+  struct Entry {
+    Cost f;
+    std::uint64_t index;
+  };
+  bool empty() const { return size_ == 0; }
+  void push(Cost f, std::uint64_t index) {
+    buckets_[bucketOf(f)].push_back({f, index});
+    ++size_;
+  }
+  Entry pop() {
+    if (buckets_[0].empty()) {
+      std::size_t b = 1;
+      while (buckets_[b].empty()) ++b;
+      std::vector<Entry>& from = buckets_[b];
+      last_ = from.front().f;
+      for (const Entry& e : from) last_ = std::min(last_, e.f);
+      for (const Entry& e : from) buckets_[bucketOf(e.f)].push_back(e);  // all into lower buckets
+      from.clear();
+    }
+    const Entry e = buckets_[0].back();
+    buckets_[0].pop_back();
+    --size_;
+    return e;
+  }
 
-// Min-heap on f; on equal f the deeper node (larger g) first, which in open space walks
-// straight to the goal instead of widening the whole f-plateau.
-struct Later {
-  bool operator()(const Entry& a, const Entry& b) const { return a.f > b.f || (a.f == b.f && a.g < b.g); }
+ private:
+  std::size_t bucketOf(Cost f) const {
+    return f == last_ ? 0 : 64 - static_cast<std::size_t>(__builtin_clzll(f ^ last_));
+  }
+  std::array<std::vector<Entry>, 65> buckets_;
+  Cost last_ = 0;
+  std::size_t size_ = 0;
 };
 
 enum class Outcome { Found, NoPath, ExpansionLimit, Timeout };
@@ -147,6 +218,7 @@ class LatticeSearch {
       : lattice_(lattice),
         obstacles_(obstacles),
         body_(body),
+        view_(alignedView(lattice, obstacles, body)),
         expansions_(expansions),
         edge_checks_(edge_checks) {
     if (lattice.nodes() <= kDenseNodeLimit) {
@@ -186,27 +258,27 @@ class LatticeSearch {
   Outcome run(const Cell& start, const Cell& goal, unsigned long max_expansions,
               const ob::PlannerTerminationCondition& ptc) {
     const Moves& mv = moves();
-    std::priority_queue<Entry, std::vector<Entry>, Later> open;
+    RadixQueue open;
     const std::uint64_t start_index = lattice_.index(start), goal_index = lattice_.index(goal);
     Node& s = node(start_index);
-    s.g = 0.0;
+    s.g = 0;
     s.flags |= kEdgeValid;
-    open.push({lattice_.heuristic(start, goal), 0.0, start_index});
+    open.push(Lattice::heuristic(start, goal), start_index);
     std::uint64_t pops = 0;
     while (!open.empty()) {
       if (pops++ % 1024 == 0 && ptc()) return Outcome::Timeout;
-      const Entry top = open.top();
-      open.pop();
+      const RadixQueue::Entry top = open.pop();
       Node& n = node(top.index);
-      if ((n.flags & kClosed) || top.g != n.g) continue;  // a stale entry (lazy deletion)
+      if (n.flags & kClosed) continue;
       const Cell c = lattice_.cell(top.index);
+      const Cost h = Lattice::heuristic(c, goal);
+      if (top.f != n.g + h) continue;  // a stale entry (lazy deletion): g has changed since
       if (!(n.flags & kEdgeValid)) {
         const Cell p = minus(c, mv.offset[n.parent]);
         if (segmentFree(lattice_.centre(p), lattice_.centre(c))) {
           n.flags |= kEdgeValid;
         } else {
-          if (reparent(c, n, lattice_.index(p)))
-            open.push({n.g + lattice_.heuristic(c, goal), n.g, top.index});
+          if (reparent(c, n, lattice_.index(p))) open.push(n.g + h, top.index);
           continue;
         }
       }
@@ -217,19 +289,24 @@ class LatticeSearch {
         return Outcome::Found;
       }
       if (expansions_ >= max_expansions) return Outcome::ExpansionLimit;
-      const std::uint32_t free_bits = freeBlock(c);
+      const Block block = freeBlock(c);
       for (int d = 0; d < 26; ++d) {
-        if (mv.cube[d] & ~free_bits) continue;
+        if (mv.cube[d] & ~block.free) continue;
         const Cell v = plus(c, mv.offset[d]);
         const std::uint64_t vi = lattice_.index(v);
         Node& m = node(vi);
         if (m.flags & kClosed) continue;
-        const double g = n.g + mv.length[d] * lattice_.res;
+        const Cost g = n.g + mv.cost[d];
         if (g < m.g) {
           m.g = g;
           m.parent = static_cast<std::int8_t>(d);
-          m.flags &= ~kEdgeValid;
-          open.push({g + lattice_.heuristic(v, goal), g, vi});
+          // A move inside clear voxels needs no swept-volume check: the segment between the
+          // two centres lies in the move's bounding cube, where the body is free everywhere.
+          if (mv.cube[d] & ~block.clear)
+            m.flags &= ~kEdgeValid;
+          else
+            m.flags |= kEdgeValid;
+          open.push(g + Lattice::heuristic(v, goal), vi);
         }
       }
     }
@@ -278,33 +355,55 @@ class LatticeSearch {
 
   bool nodeFree(const Cell& c) {
     Node& n = node(lattice_.index(c));
-    if (!(n.flags & kKnown)) n.flags |= kKnown | (obstacles_.isFree(lattice_.centre(c), body_) ? kFree : 0);
+    if (!(n.flags & kKnown)) n.flags |= kKnown | (queryFree(c) ? kFree : 0);
     return n.flags & kFree;
   }
 
-  // Freeness of the 3x3x3 block around c as bits (outside the lattice counts as occupied).
-  std::uint32_t freeBlock(const Cell& c) {
-    std::uint32_t bits = 0;
+  bool queryFree(const Cell& c) const {
+    if (view_) {
+      const Cell g = plus(c, view_->offset);
+      if (view_->grid.clear(g[0], g[1], g[2])) return true;
+      if (view_->grid.blocked(g[0], g[1], g[2])) return false;
+    }
+    return obstacles_.isFree(lattice_.centre(c), body_);
+  }
+
+  // The 3x3x3 block around c (outside the lattice counts as occupied). With a grid view most
+  // cells are answered by its bits, without touching the node store.
+  Block freeBlock(const Cell& c) {
+    Block b;
     for (int z = -1; z <= 1; ++z)
       for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x)
-          if (const Cell v = plus(c, {x, y, z}); lattice_.contains(v) && nodeFree(v))
-            bits |= 1u << ((x + 1) + 3 * (y + 1) + 9 * (z + 1));
-    return bits;
+        for (int x = -1; x <= 1; ++x) {
+          const Cell v = plus(c, {x, y, z});
+          if (!lattice_.contains(v)) continue;
+          const std::uint32_t bit = 1u << ((x + 1) + 3 * (y + 1) + 9 * (z + 1));
+          if (view_) {
+            const Cell g = plus(v, view_->offset);
+            if (view_->grid.clear(g[0], g[1], g[2])) {
+              b.free |= bit;
+              b.clear |= bit;
+              continue;
+            }
+            if (view_->grid.blocked(g[0], g[1], g[2])) continue;
+          }
+          if (nodeFree(v)) b.free |= bit;
+        }
+    return b;
   }
 
   // After the edge from `failed` to c proved blocked: the cheapest closed neighbour with an
   // allowed move and a free edge becomes c's parent. False (g = inf) when there is none yet.
   bool reparent(const Cell& c, Node& n, std::uint64_t failed) {
     const Moves& mv = moves();
-    const std::uint32_t free_bits = freeBlock(c);
-    std::array<std::pair<double, int>, 26> candidates;
+    const std::uint32_t free_bits = freeBlock(c).free;
+    std::array<std::pair<Cost, int>, 26> candidates;
     std::size_t count = 0;
     for (int d = 0; d < 26; ++d) {
       if (mv.cube[d] & ~free_bits) continue;  // the bounding cube is symmetric: same test both ways
       const std::uint64_t wi = lattice_.index(plus(c, mv.offset[d]));
       const Node& w = node(wi);
-      if (wi != failed && (w.flags & kClosed)) candidates[count++] = {w.g + mv.length[d] * lattice_.res, d};
+      if (wi != failed && (w.flags & kClosed)) candidates[count++] = {w.g + mv.cost[d], d};
     }
     std::sort(candidates.begin(), candidates.begin() + count);
     for (std::size_t k = 0; k < count; ++k) {
@@ -316,7 +415,7 @@ class LatticeSearch {
         return true;
       }
     }
-    n.g = kInf;
+    n.g = kInfCost;
     n.parent = -1;
     n.flags &= ~kEdgeValid;
     return false;
@@ -335,6 +434,7 @@ class LatticeSearch {
   const Lattice& lattice_;
   const ObstacleQuery& obstacles_;
   const RobotBody& body_;
+  const std::optional<GridView> view_;
   std::atomic<std::uint64_t>& expansions_;
   std::atomic<std::uint64_t>& edge_checks_;
   struct FreeDeleter {

@@ -4,6 +4,7 @@
 // all methods are const and safe to call from several threads at once.
 #include <mavplan/geometry.hpp>
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -13,6 +14,39 @@ namespace mavplan {
 struct NearestObstacle {
   Vec3 point;         // the closest obstacle point found
   double distance_m;  // from the query point to `point`
+};
+
+// The occupancy of one robot body on a regular grid, read straight from a backend that keeps it
+// (the voxel grid collider of an all-voxel world), so a grid planner tests bits instead of
+// calling isFree cell by cell. Cell (x, y, z) is the box origin_m + [x, x + 1) × [y, y + 1) ×
+// [z, z + 1) × resolution_m. A cell is
+//   clear:   the body placed anywhere in the closed cell touches no obstacle;
+//   blocked: the body placed anywhere in the cell touches one;
+//   neither: only isFree can say for a given point (a thin band at obstacle borders; none at
+//            all for a box whose half extents are whole cells).
+// Every cell outside [0, size) is clear. The view stays valid while its ObstacleQuery lives.
+struct BodyOccupancyGrid {
+  double resolution_m = 0.0;
+  Vec3 origin_m = Vec3::Zero();
+  std::int64_t size[3] = {0, 0, 0};
+  std::int64_t words_per_row = 0;        // each x row is packed into this many 64-bit words
+  const std::uint64_t* maybe = nullptr;  // bit set: not clear
+  const std::uint64_t* sure = nullptr;   // bit set: blocked
+
+  bool inside(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return x >= 0 && y >= 0 && z >= 0 && x < size[0] && y < size[1] && z < size[2];
+  }
+  bool clear(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return !inside(x, y, z) || !bit(maybe, x, y, z);
+  }
+  bool blocked(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return inside(x, y, z) && bit(sure, x, y, z);
+  }
+
+ private:
+  bool bit(const std::uint64_t* words, std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return (words[(z * size[1] + y) * words_per_row + (x >> 6)] >> (x & 63)) & 1u;
+  }
 };
 
 class ObstacleQuery {
@@ -40,6 +74,12 @@ class ObstacleQuery {
   // Builds whatever the implementation keeps per robot body (the voxel worlds' dilated grids)
   // now, so the first timed query does not pay for it. Optional: queries build it on demand.
   virtual void prepare(const RobotBody& /*body*/) const {}
+
+  // `body`'s occupancy grid when this backend keeps one covering every obstacle it answers
+  // for, else nullopt (the default): then isFree / isSegmentFree are the only way to ask.
+  virtual std::optional<BodyOccupancyGrid> occupancyGrid(const RobotBody& /*body*/) const {
+    return std::nullopt;
+  }
 
   // The obstacle resolution: voxel size for voxel maps, the configured resolution for
   // primitive worlds. Grid planners use it as their lattice spacing.

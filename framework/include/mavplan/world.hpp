@@ -65,6 +65,9 @@ class FclWorld : public ObstacleQuery {
   std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const override;
   double resolution_m() const override;
   void prepare(const RobotBody& body) const override;
+  // The grid collider's view when the world is one voxel tree answered by the grid (no
+  // primitives, no second tree, `voxel_collision: grid`); nullopt otherwise.
+  std::optional<BodyOccupancyGrid> occupancyGrid(const RobotBody& body) const override;
 
  private:
   struct Impl;
