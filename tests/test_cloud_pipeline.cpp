@@ -201,6 +201,37 @@ TEST(CloudPipeline, DenseVoxelFilterMatchesPclVoxelGrid) {
   EXPECT_EQ(matched, dense.cloud.points.size());
 }
 
+TEST(CloudPipeline, FusedCropAndDownsampleMatchesPclOnMergedScans) {
+  // The dense filter crops and downsamples in one pass over the merge buffer (sphere_voxels):
+  // over five scans from a moving, turning sensor with three merged, the same voxels and
+  // centroids as cropping into a cloud and running pcl::VoxelGrid on it.
+  PipelineConfig c;
+  c.merge_scans = 3;
+  c.obs_avoid_distance_m = 5.0;
+  c.ground = GroundRemoval::None;
+  c.voxel_filter = VoxelFilter::Dense;
+  CloudPipeline fused(c);
+  c.voxel_filter = VoxelFilter::Pcl;
+  CloudPipeline reference(c);
+  for (int k = 0; k < 5; ++k) {
+    const Pose sensor = makePose(Vec3(0.3 + 0.4 * k, -0.2 + 0.1 * k, 1.0), 0.05, 0.02 * k, 0.7 + 0.2 * k);
+    const auto scan = mavplan::test::scanScene(scene(), sensor);
+    const PipelineResult a = fused.process(scan.sensor_frame, sensor);
+    const PipelineResult b = reference.process(scan.sensor_frame, sensor);
+    EXPECT_EQ(a.merged_points, b.merged_points) << "scan " << k;
+    ASSERT_GT(a.cloud.points.size(), 100u) << "scan " << k;
+    ASSERT_EQ(a.cloud.points.size(), b.cloud.points.size()) << "scan " << k;
+    std::map<VoxelKey, Eigen::Vector3f> by_voxel;
+    for (const auto& p : b.cloud.points) by_voxel[voxelOf(p, 0.2f)] = p;
+    std::size_t matched = 0;
+    for (const auto& p : a.cloud.points) {
+      auto it = by_voxel.find(voxelOf(p, 0.2f));
+      if (it != by_voxel.end() && (it->second - p).norm() < 1e-5f) ++matched;
+    }
+    EXPECT_EQ(matched, a.cloud.points.size()) << "scan " << k;
+  }
+}
+
 TEST(CloudPipeline, VoxelGridWithTooManyVoxelsForPclsIntIndex) {
   // 2000 m across at 0.1 m: 8e12 voxels, far beyond PCL's int index. The pipeline splits the
   // cloud into slabs instead of letting PCL return it unfiltered.

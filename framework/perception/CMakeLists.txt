@@ -5,6 +5,7 @@ add_library(mavplan_perception SHARED
   pcl_stages.cpp
   pipeline_config.cpp
   range_image_ground.cpp
+  sphere_voxels.cpp
 )
 add_library(mavplan::perception ALIAS mavplan_perception)
 target_link_libraries(mavplan_perception PUBLIC mavplan_framework PRIVATE ${PCL_LIBRARIES})

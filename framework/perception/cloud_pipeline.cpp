@@ -3,6 +3,7 @@
 
 #include "pcl_stages.hpp"
 #include "range_image_ground.hpp"
+#include "sphere_voxels.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -40,6 +41,7 @@ struct CloudPipeline::Impl {
   detail::Cloud::Ptr cropped = std::make_shared<detail::Cloud>();
   detail::Cloud::Ptr voxels = std::make_shared<detail::Cloud>();
   detail::DenseVoxelScratch dense;
+  detail::SphereVoxels sphere;
 
   explicit Impl(PipelineConfig c) : config(std::move(c)) {
     validate(config);
@@ -101,12 +103,21 @@ PipelineResult CloudPipeline::process(const PointCloud& sensor_frame, const Pose
   const Eigen::Vector3f sensor_from_centre = (sensor_pose.position - centre).cast<float>();
   const Eigen::Vector3f centre_f = centre.cast<float>();
 
+  // Crop and downsample fused: each buffered point inside the crop sphere goes straight into
+  // the voxel sums, with the same voxels and centroids as cropping first (sphere_voxels.hpp).
+  // Not with PCL's filter, nor when the sphere's box holds more voxels than a dense grid may
+  // (then crop into a cloud, then filter it).
+  const float leaf = static_cast<float>(c.resolution_m);
+  const bool fused = c.voxel_filter == VoxelFilter::Dense &&
+                     im.sphere.begin(centre_f, static_cast<float>(c.obs_avoid_distance_m), leaf);
+
   // The slot of the oldest scan is refilled with this one (its capacity is reused).
   std::vector<Eigen::Vector3f>& slot = im.scans[im.next_slot];
   slot.clear();
   auto keep = [&](const Eigen::Vector3f& p) {
     const Eigen::Vector3f rel = rotation_f * p + sensor_from_centre;
-    if (rel.squaredNorm() <= keep_radius2) slot.push_back(rel + centre_f);
+    if (rel.squaredNorm() > keep_radius2) return;
+    slot.push_back(rel + centre_f);
   };
 
   // --- 1. transform (+ range-image ground, which needs sensor-frame rings and columns) ------
@@ -159,32 +170,41 @@ PipelineResult CloudPipeline::process(const PointCloud& sensor_frame, const Pose
   result.timings.merge_ms = msSince(t);
 
   // --- 3. crop every buffered scan to the sphere around the *current* centre ----------------
-  // (the slots that are filled are exactly the `buffered` ones before next_slot, cyclically)
-  detail::Cloud& cropped = *im.cropped;
-  cropped.clear();
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
-  Eigen::Vector3f hi = -lo;
-  for (std::size_t k = 0; k < im.buffered; ++k) {
-    const auto& scan = im.scans[(im.next_slot + im.scans.size() - 1 - k) % im.scans.size()];
-    for (const Eigen::Vector3f& w : scan) {
-      if ((w - centre_f).squaredNorm() > crop_radius2) continue;
-      cropped.points.emplace_back(w.x(), w.y(), w.z());
-      lo = lo.cwiseMin(w);
-      hi = hi.cwiseMax(w);
-    }
+  // (the slots that are filled are exactly the `buffered` ones before next_slot, cyclically;
+  // k = 0 is this scan)
+  auto buffered_scan = [&](std::size_t k) -> const std::vector<Eigen::Vector3f>& {
+    return im.scans[(im.next_slot + im.scans.size() - 1 - k) % im.scans.size()];
+  };
+  if (fused) {
+    for (std::size_t k = 0; k < im.buffered; ++k)
+      im.sphere.addInside(buffered_scan(k), centre_f, crop_radius2);
+    result.merged_points = im.sphere.points();
+    result.timings.crop_ms = msSince(t);
+    im.sphere.finish(*im.voxels);
+    result.timings.downsample_ms = msSince(t);
+  } else {
+    // --- 4. (unfused) downsample the cropped cloud --------------------------------------
+    detail::Cloud& cropped = *im.cropped;
+    cropped.clear();
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+    Eigen::Vector3f hi = -lo;
+    for (std::size_t k = 0; k < im.buffered; ++k)
+      for (const Eigen::Vector3f& w : buffered_scan(k)) {
+        if ((w - centre_f).squaredNorm() > crop_radius2) continue;
+        cropped.points.emplace_back(w.x(), w.y(), w.z());
+        lo = lo.cwiseMin(w);
+        hi = hi.cwiseMax(w);
+      }
+    cropped.width = static_cast<std::uint32_t>(cropped.points.size());
+    cropped.height = 1;
+    cropped.is_dense = true;  // every point is finite by construction
+    result.merged_points = cropped.size();
+    result.timings.crop_ms = msSince(t);
+    if (c.voxel_filter == VoxelFilter::Pcl ||
+        !detail::denseVoxelDownsample(cropped, leaf, lo, hi, im.dense, *im.voxels))
+      detail::voxelDownsample(im.cropped, leaf, lo, hi, *im.voxels);
+    result.timings.downsample_ms = msSince(t);
   }
-  cropped.width = static_cast<std::uint32_t>(cropped.points.size());
-  cropped.height = 1;
-  cropped.is_dense = true;  // every point is finite by construction
-  result.merged_points = cropped.size();
-  result.timings.crop_ms = msSince(t);
-
-  // --- 4. downsample ------------------------------------------------------------------------
-  const float leaf = static_cast<float>(c.resolution_m);
-  if (c.voxel_filter == VoxelFilter::Pcl ||
-      !detail::denseVoxelDownsample(cropped, leaf, lo, hi, im.dense, *im.voxels))
-    detail::voxelDownsample(im.cropped, leaf, lo, hi, *im.voxels);
-  result.timings.downsample_ms = msSince(t);
 
   // --- 5. ground (height / ransac work on the voxel cloud) ----------------------------------
   detail::Cloud::Ptr out = im.voxels;

@@ -13,7 +13,8 @@
 //      (world frame, already filtered: raw points minus the above).
 //   3. crop: points of all buffered scans within obs_avoid_distance_m of the *current* crop
 //      centre (the paper merges in the world frame, then extracts around the current pose).
-//   4. downsample: pcl::VoxelGrid at resolution_m (voxel centroids).
+//   4. downsample: voxel centroids at resolution_m (pcl::VoxelGrid's voxels and centroids; the
+//      default dense filter accumulates them during the crop, one pass, no cropped cloud).
 //   5. ground: height threshold or RANSAC plane on the voxel cloud (range_image ran in 1).
 //   6. outliers: pcl::StatisticalOutlierRemoval, if enabled.
 //
