@@ -32,6 +32,12 @@ planners:
     smooth: bspline
     description: the paper's improved RRT* (X_reduced ellipsoid + trajectory-aware samples), first solution
     params: {ball_radius_m: 4.0, points_per_attempt: 10, attempts: 2, fail_safe_distance_m: 0.5}
+  improved_rrtconnect:
+    type: mavplan::TrajectoryAwareRRTConnect
+    sampler: ellipsoid
+    smooth: bspline
+    description: the improved planner, bidirectional (X_reduced ellipsoid + trajectory-aware samples, RRT-Connect trees)
+    params: {ball_radius_m: 4.0, points_per_attempt: 10, attempts: 2, fail_safe_distance_m: 0.5}
   astar:
     type: mavplan::AStar
     description: A* on the world's voxel lattice (26-connected, no corner cutting)

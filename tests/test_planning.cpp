@@ -56,17 +56,19 @@ TEST_P(EveryStockPlanner, SolvesThePrimitiveWorldWithACollisionFreePath) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Planning, EveryStockPlanner,
-                         ::testing::Values("improved_rrtstar", "astar", "rrtstar_ellipsoid",
-                                           "rrtconnect_ellipsoid", "rrtconnect", "rrt", "rrtstar",
-                                           "rrtstar_uniform", "rrtstar_anytime", "informed_rrtstar",
-                                           "sorrtstar", "bitstar", "prmstar", "lazyprmstar", "fmtstar"));
+                         ::testing::Values("improved_rrtstar", "improved_rrtconnect", "astar",
+                                           "rrtstar_ellipsoid", "rrtconnect_ellipsoid", "rrtconnect", "rrt",
+                                           "rrtstar", "rrtstar_uniform", "rrtstar_anytime",
+                                           "informed_rrtstar", "sorrtstar", "bitstar", "prmstar",
+                                           "lazyprmstar", "fmtstar"));
 
 class EveryExampleProblem : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryExampleProblem, IsSolvedCollisionFreeByTreeAndOptimalPlanners) {
   const std::string file = sourceConfig("problems/" + GetParam());
   const PlanningProblem problem = loadProblem(file);
-  for (const char* planner : {"improved_rrtstar", "astar", "rrtconnect", "rrtstar", "bitstar"})
+  for (const char* planner :
+       {"improved_rrtstar", "improved_rrtconnect", "astar", "rrtconnect", "rrtstar", "bitstar"})
     expectSolvedAndFree(planWith(planner, problem), problem, file);
 }
 
@@ -77,6 +79,7 @@ INSTANTIATE_TEST_SUITE_P(Planning, EveryExampleProblem,
 TEST(Planning, RegistryPlannersCoverEveryConfiguredId) {
   // Keeps the parameter list above honest: a planner added to planners.yaml must be tested.
   std::vector<std::string> tested = {"improved_rrtstar",
+                                     "improved_rrtconnect",
                                      "astar",
                                      "rrtstar_ellipsoid",
                                      "rrtconnect_ellipsoid",

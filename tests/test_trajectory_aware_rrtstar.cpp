@@ -112,7 +112,13 @@ const std::string& registryFile() {
       "  tarrt_ellipse: {type: mavplan::TrajectoryAwareRRTstar, sampler: ellipse}\n"
       "  rrtstar: {type: ompl::geometric::RRTstar}\n"
       "  tarrt_long: {type: mavplan::TrajectoryAwareRRTstar, params: {range: 20}}\n"
-      "  rrtstar_long: {type: ompl::geometric::RRTstar, params: {range: 20}}\n");
+      "  rrtstar_long: {type: ompl::geometric::RRTstar, params: {range: 20}}\n"
+      "  tarc: {type: mavplan::TrajectoryAwareRRTConnect}\n"
+      "  tarc_tuned:\n"
+      "    type: mavplan::TrajectoryAwareRRTConnect\n"
+      "    sampler: ellipse\n"
+      "    params: {trigger_distance_m: 1.5, ball_radius_m: 2.5, points_per_attempt: 17, attempts: 3,\n"
+      "             fail_safe_distance_m: 0.5, range: 1.5}\n");
   return file;
 }
 
@@ -181,7 +187,7 @@ Solved solve(const std::string& id, const Scene& scene, const Vec3& start, const
   if (out.pdef->hasSolution())
     for (const ob::State* st : out.pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>()->getStates())
       out.path.push_back(toVec3(st));
-  if (std::string(planner.getName()) == "TrajectoryAwareRRTstar") out.refined = refinedProperty(planner);
+  if (std::string(planner.getName()).rfind("TrajectoryAware", 0) == 0) out.refined = refinedProperty(planner);
   return out;
 }
 
@@ -395,6 +401,49 @@ TEST(TrajectoryAwareRRTstar, PathsThroughObstaclesNearTheLineAreCollisionFree) {
     refined += solve("tarrt", scene, problem.start, problem.goal, problem.robot).refined;
   }
   EXPECT_GT(refined, 0u);
+}
+
+// The bidirectional variant: the same refinement, RRT-Connect's trees.
+TEST(TrajectoryAwareRRTConnect, ConfiguredParametersAreApplied) {
+  const Scene scene = lineScene();
+  auto si = makeSpaceInformation(scene.bounds, scene.world, RobotBody::sphere(0.2));
+  PlanningContext context;
+  ConfiguredPlanner tuned = registry().makePlanner("tarc_tuned", si, context);
+  EXPECT_EQ(tuned.planner->getName(), "TrajectoryAwareRRTConnect");
+  const std::map<std::string, double> expected = {{"trigger_distance_m", 1.5},   {"ball_radius_m", 2.5},
+                                                  {"points_per_attempt", 17},    {"attempts", 3},
+                                                  {"fail_safe_distance_m", 0.5}, {"range", 1.5}};
+  for (const auto& [name, value] : expected) {
+    std::string text;
+    ASSERT_TRUE(tuned.planner->params().getParam(name, text)) << name;
+    EXPECT_DOUBLE_EQ(std::stod(text), value) << name;
+  }
+  std::string text;
+  EXPECT_FALSE(tuned.planner->params().getParam("refine_time_s", text))
+      << "RRT-Connect has nothing to refine";
+  EXPECT_EQ(refinedProperty(*tuned.planner), 0u);
+}
+
+TEST(TrajectoryAwareRRTConnect, RefinesSamplesAndFindsCollisionFreePaths) {
+  std::uint64_t refined = 0;
+  const Scene scene = [] {
+    Scene s = lineScene();
+    for (double x : {2.5, 4.0, 5.5, 7.0}) s.addBox(Vec3(x, 5, 5), Vec3(0.3, 2.0, 2.0));
+    return s;
+  }();
+  for (const char* id : {"tarc", "tarc_tuned"})
+    for (int run = 0; run < 5; ++run) {
+      const Solved r = solve(id, scene, kStart, kGoal, RobotBody::sphere(0.25));
+      ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION) << id;
+      EXPECT_EQ(r.path.front(), kStart);
+      EXPECT_LT((r.path.back() - kGoal).norm(), 1e-9);
+      const auto check = scene.truth.checkPath(r.path, RobotBody::sphere(0.25));
+      EXPECT_TRUE(check.free) << id << ": " << check.describe();
+      refined += r.refined;
+    }
+  EXPECT_GT(refined, 0u) << "samples near the plates are refined";
+  Scene empty;
+  EXPECT_EQ(solve("tarc", empty, kStart, kGoal, RobotBody::sphere(0.2)).refined, 0u);
 }
 
 TEST(TrajectoryAwareRRTstar, NothingIsRefinedInAnEmptyWorld) {

@@ -226,6 +226,54 @@ TEST(VoxelCollision, HugeExtentFallsBackToFcl) {
   EXPECT_FALSE(world.isSegmentFree(Vec3(-1, 0.05, 0.05), Vec3(1, 0.05, 0.05), ball));
 }
 
+// Distances on a pure voxel world come from the grid (VoxelCollider::distanceTo), not FCL:
+// nearestObstacle is the closest point of the closest voxel box, exactly, and a box body's
+// clearance the exact gap between boxes (negative when overlapping), both as the oracle says and
+// as FCL says on the same voxels.
+TEST(VoxelCollision, DistancesAgreeWithTheOracleAndWithFcl) {
+  std::mt19937 rng(23);
+  const VoxelTwin t(voxelScene(rng));
+  int outside = 0, inside = 0, box_apart = 0, box_overlap = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p = randomPoint(rng, -1.0, 6.0);
+    const double truth = t.truth.pointDistance(p);
+    const auto nearest = t.grid->nearestObstacle(p);
+    ASSERT_TRUE(nearest.has_value());
+    if (truth > 1e-9) {
+      ++outside;
+      ASSERT_NEAR(nearest->distance_m, truth, 1e-9) << p.transpose();
+      EXPECT_NEAR((nearest->point - p).norm(), nearest->distance_m, 1e-9);
+      EXPECT_LE(t.truth.pointDistance(nearest->point), 1e-9) << "the point lies on a voxel";
+      const auto by_fcl = t.fcl->nearestObstacle(p);
+      ASSERT_TRUE(by_fcl.has_value());
+      EXPECT_NEAR(nearest->distance_m, by_fcl->distance_m, 1e-6) << p.transpose();
+    } else if (truth < -1e-9) {
+      ++inside;
+      EXPECT_EQ(nearest->distance_m, 0.0);
+      EXPECT_EQ(nearest->point, p);
+    }
+    const RobotBody box = RobotBody::box(Vec3(0.05, 0.05, 0.05) + 0.6 * (randomPoint(rng, 0.0, 1.0)));
+    const double box_truth = t.truth.clearance(p, box), box_grid = t.grid->clearance(p, box);
+    if (box_truth > 1e-9) {
+      ++box_apart;
+      ASSERT_NEAR(box_grid, box_truth, 1e-9) << p.transpose();
+      EXPECT_NEAR(box_grid, t.fcl->clearance(p, box), 1e-6) << p.transpose();
+    } else if (box_truth < -1e-9) {
+      ++box_overlap;  // minus the deepest overlap, exact for boxes
+      EXPECT_NEAR(box_grid, box_truth, 1e-9) << p.transpose();
+    }
+  }
+  EXPECT_GT(outside, 1000);
+  EXPECT_GT(inside, 25);
+  EXPECT_GT(box_apart, 500);
+  EXPECT_GT(box_overlap, 100);
+  // Far away: the search doubles its cube out to the voxels.
+  const Vec3 far(300.0, -200.0, 40.0);
+  EXPECT_NEAR(t.grid->nearestObstacle(far)->distance_m, t.truth.pointDistance(far), 1e-9);
+  // Not finite: FCL's answer (no grid search), and no crash.
+  (void)t.grid->nearestObstacle(Vec3(std::nan(""), 0, 0));
+}
+
 // Points and segments kilometres away from the voxels, and non-finite ones.
 TEST(VoxelCollision, QueriesFarAwayAndNonFinite) {
   FclWorld world(kRes);

@@ -254,14 +254,14 @@ std::unique_ptr<VoxelCollider> VoxelCollider::build(const octomap::OcTree& tree)
 }
 
 const VoxelCollider::Dilation& VoxelCollider::dilationFor(const RobotBody& body) const {
-  if (const Dilation* d = last_.load(std::memory_order_acquire); d != nullptr && sameBody(d->body, body))
-    return *d;
+  // Lock-free for the first kPublished bodies: planners alternate between the robot and probe
+  // spheres (the trajectory-aware sampler's), so a one-entry cache missed on every other query.
+  const std::size_t published = published_count_.load(std::memory_order_acquire);
+  for (std::size_t i = 0; i < published; ++i)
+    if (const Dilation* d = published_[i].load(std::memory_order_relaxed); sameBody(d->body, body)) return *d;
   std::lock_guard<std::mutex> lock(dilations_mutex_);
   for (const auto& d : dilations_)
-    if (sameBody(d->body, body)) {
-      last_.store(d.get(), std::memory_order_release);
-      return *d;
-    }
+    if (sameBody(d->body, body)) return *d;
   auto d = std::make_unique<Dilation>();
   d->body = body;
   const std::vector<StencilRow> sure = sureStencil(body, res_);
@@ -321,7 +321,11 @@ const VoxelCollider::Dilation& VoxelCollider::dilationFor(const RobotBody& body)
   dilate(sure, d->sure);
   computeClearRadius(*d);
   dilations_.push_back(std::move(d));
-  last_.store(dilations_.back().get(), std::memory_order_release);
+  // Published after it is complete: a reader that sees the count sees the entry (release).
+  if (const std::size_t count = published_count_.load(std::memory_order_relaxed); count < kPublished) {
+    published_[count].store(dilations_.back().get(), std::memory_order_relaxed);
+    published_count_.store(count + 1, std::memory_order_release);
+  }
   return *dilations_.back();
 }
 
@@ -386,6 +390,106 @@ bool VoxelCollider::exactSegmentHit(const Vec3& a, const Vec3& b, const RobotBod
   const Vec3 grow = 0.5 * body.size_m + Vec3::Constant(half);
   return anyOccupiedIn(
       lo, hi, [&](const Vec3& c) { return maps::sqDistSegmentAabb(a, b, c - grow, c + grow) <= 0.0; });
+}
+
+std::optional<VoxelCollider::Distance> VoxelCollider::distanceTo(const Vec3& p, const Vec3& half) const {
+  if (!p.allFinite() || !(p.array().abs() * inv_res_ < kKeyLimit).all()) return std::nullopt;
+  const double h = 0.5 * res_;
+  const Vec3 grow = half + Vec3::Constant(h);  // the voxel seen from p: half + h a side
+  const std::int64_t n[3] = {occupied_.nx, occupied_.ny, occupied_.nz};
+  std::int64_t key[3], reach[3];
+  for (int i = 0; i < 3; ++i) {
+    key[i] = static_cast<std::int64_t>(std::floor(p[i] * inv_res_));
+    reach[i] = static_cast<std::int64_t>(std::ceil(half[i] * inv_res_));
+  }
+  auto centreOf = [&](int axis, std::int64_t cell) {  // grid cell -> world centre on that axis
+    return (static_cast<double>(origin_[axis] + cell) + 0.5) * res_;
+  };
+  auto gapOn = [&](int axis, std::int64_t cell) {
+    return std::max(std::abs(p[axis] - centreOf(axis, cell)) - grow[axis], 0.0);
+  };
+  Distance best;
+  double best2 = std::numeric_limits<double>::infinity();
+  auto consider = [&](std::int64_t x, std::int64_t y, std::int64_t z, double gyz2) {
+    const double gx = gapOn(0, x), g2 = gx * gx + gyz2;
+    if (g2 >= best2) return;
+    best2 = g2;
+    const Vec3 c(centreOf(0, x), centreOf(1, y), centreOf(2, z));
+    best.closest = p.cwiseMax(c - Vec3::Constant(h)).cwiseMin(c + Vec3::Constant(h));
+  };
+  // The cube of radius r cells beyond the box's own reach, row by row. For a fixed row the gap
+  // only grows with the x distance, so only the nearest occupied voxel on each side of p's
+  // column can be closest, and a row whose y/z gap alone is no better is skipped.
+  auto scan = [&](std::int64_t r) {
+    std::int64_t lo[3], hi[3];
+    bool whole = true;
+    for (int i = 0; i < 3; ++i) {
+      const std::int64_t l = key[i] - reach[i] - r - origin_[i], u = key[i] + reach[i] + r - origin_[i];
+      whole = whole && l <= 0 && u >= n[i] - 1;
+      lo[i] = std::max<std::int64_t>(l, 0);
+      hi[i] = std::min<std::int64_t>(u, n[i] - 1);
+      if (lo[i] > hi[i]) return whole;
+    }
+    const std::int64_t kx = std::clamp<std::int64_t>(key[0] - origin_[0], lo[0], hi[0]);
+    for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
+      const double gz = gapOn(2, z);
+      if (gz * gz >= best2) continue;
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+        const double gy = gapOn(1, y), gyz2 = gy * gy + gz * gz;
+        if (gyz2 >= best2) continue;
+        const std::uint64_t* row = occupied_.words.data() + occupied_.row(y, z);
+        // Nearest set bit at or right of kx, within hi[0].
+        for (std::int64_t w = kx >> 6; w <= hi[0] >> 6; ++w) {
+          std::uint64_t bits = row[w];
+          if (w == kx >> 6) bits &= ~std::uint64_t{0} << (kx & 63);
+          if (bits == 0) continue;
+          const std::int64_t x = w * 64 + __builtin_ctzll(bits);
+          if (x <= hi[0]) consider(x, y, z, gyz2);
+          break;
+        }
+        // Nearest set bit left of kx, within lo[0].
+        for (std::int64_t w = (kx - 1) >> 6; kx > lo[0] && w >= lo[0] >> 6; --w) {
+          std::uint64_t bits = row[w];
+          if (w == (kx - 1) >> 6 && ((kx - 1) & 63) != 63)
+            bits &= (std::uint64_t{1} << (((kx - 1) & 63) + 1)) - 1;
+          if (bits == 0) continue;
+          const std::int64_t x = w * 64 + 63 - __builtin_clzll(bits);
+          if (x >= lo[0]) consider(x, y, z, gyz2);
+          break;
+        }
+      }
+    }
+    return whole;
+  };
+  // Doubling cubes until a voxel is found; then one cube out to the gap found settles it: a
+  // voxel outside the cube of radius R is at least R voxels from the box.
+  std::int64_t r = 1;
+  for (;; r *= 2) {
+    const bool whole = scan(r);
+    if (best2 < std::numeric_limits<double>::infinity()) break;
+    if (whole) return std::nullopt;  // (an empty grid: build() never makes one)
+  }
+  best.gap = std::sqrt(best2);
+  const std::int64_t needed = static_cast<std::int64_t>(std::floor(best.gap * inv_res_)) + 1;
+  if (needed > r) {
+    scan(needed);
+    best.gap = std::sqrt(best2);
+  }
+  if (best.gap == 0.0) {
+    // Overlapping: the deepest overlap over every voxel that meets the box.
+    std::int64_t lo[3], hi[3];
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = key[i] - reach[i] - 1;
+      hi[i] = key[i] + reach[i] + 1;
+    }
+    anyOccupiedIn(lo, hi, [&](const Vec3& c) {
+      const Vec3 offset = (p - c).cwiseAbs();
+      if ((offset.array() < grow.array()).all())
+        best.depth = std::max(best.depth, (grow - offset).minCoeff());
+      return false;
+    });
+  }
+  return best;
 }
 
 BodyOccupancyGrid VoxelCollider::occupancyGrid(const RobotBody& body) const {

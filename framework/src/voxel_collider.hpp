@@ -17,10 +17,12 @@
 #include <mavplan/geometry.hpp>
 #include <mavplan/obstacle_query.hpp>
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 namespace octomap {
@@ -66,6 +68,19 @@ class VoxelCollider {
   // collider lives (dilations are never freed before it).
   BodyOccupancyGrid occupancyGrid(const RobotBody& body) const;
 
+  // The occupied voxel boxes against an axis-aligned box of half extents `half` centred at p
+  // (half = 0: the point p), exactly: the gap to the nearest voxel (0 when one touches or
+  // overlaps the box), that voxel's point closest to p, and the deepest overlap (the smallest
+  // per-axis push that separates it) over the voxels overlapping the box, 0 if none. Searches
+  // cubes of cells round p, doubling, then once more out to the gap found. Nullopt when p is
+  // not finite or beyond 1e12 voxels from the origin (the caller asks FCL).
+  struct Distance {
+    double gap = 0.0;
+    Vec3 closest = Vec3::Zero();
+    double depth = 0.0;
+  };
+  std::optional<Distance> distanceTo(const Vec3& p, const Vec3& half) const;
+
   double resolution() const { return res_; }
   std::size_t occupiedCount() const { return occupied_count_; }
 
@@ -86,11 +101,14 @@ class VoxelCollider {
   CellBits occupied_;
   std::size_t occupied_count_ = 0;
 
-  // Dilations are built under the mutex and never freed before the collider; the atomic
-  // remembers the last one used, so a planner querying with one body takes no lock.
+  // Dilations are built under the mutex and never freed before the collider. The first
+  // kPublished are also published in a fixed array (entry stored, then the count with release),
+  // so queries with those bodies find theirs without taking the lock.
+  static constexpr std::size_t kPublished = 8;
   mutable std::mutex dilations_mutex_;
   mutable std::vector<std::unique_ptr<Dilation>> dilations_;
-  mutable std::atomic<const Dilation*> last_{nullptr};
+  mutable std::array<std::atomic<const Dilation*>, kPublished> published_{};
+  mutable std::atomic<std::size_t> published_count_{0};
 };
 
 }  // namespace mavplan::detail

@@ -274,6 +274,28 @@ struct FclWorld::Impl {
     return manager;
   }
 
+  // Distances by the grid colliders when they answer for every obstacle (a pure voxel world):
+  // exact against the voxel boxes, as FCL's are, without FCL's octree descent. Nullopt: ask FCL.
+  std::optional<detail::VoxelCollider::Distance> gridDistance(const Vec3& p, const Vec3& half) const {
+    broadphase();
+    if (colliders.empty() || check_count != 0) return std::nullopt;
+    std::optional<detail::VoxelCollider::Distance> best;
+    for (const auto& c : colliders) {
+      const auto d = c->distanceTo(p, half);
+      if (!d) return std::nullopt;
+      if (!best) {
+        best = d;
+        continue;
+      }
+      best->depth = std::max(best->depth, d->depth);
+      if (d->gap < best->gap) {
+        best->gap = d->gap;
+        best->closest = d->closest;
+      }
+    }
+    return best;
+  }
+
   // The broadphase of the obstacles the colliders do not answer (after broadphase()).
   const fcl::DynamicAABBTreeCollisionManagerd& checkBroadphase() const {
     broadphase();
@@ -473,6 +495,10 @@ bool FclWorld::isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body
 }
 
 double FclWorld::clearance(const Vec3& position, const RobotBody& body) const {
+  if (body.shape == RobotBody::Shape::Box) {
+    if (const auto d = impl_->gridDistance(position, 0.5 * body.size_m))
+      return d->depth > 0.0 ? -d->depth : d->gap;
+  }
   if (body.shape == RobotBody::Shape::Sphere) {
     // Centre distance minus radius: exact outside, continuous through contact, and still
     // negative (down to -radius) when the centre is inside an obstacle.
@@ -497,6 +523,8 @@ double FclWorld::clearance(const Vec3& position, const RobotBody& body) const {
 }
 
 std::optional<NearestObstacle> FclWorld::nearestObstacle(const Vec3& position) const {
+  if (const auto d = impl_->gridDistance(position, Vec3::Zero()))
+    return d->gap == 0.0 ? NearestObstacle{position, 0.0} : NearestObstacle{d->closest, d->gap};
   auto query = makeBodyObject(position, RobotBody::sphere(0.0));
   const DistanceData d = impl_->distance(*query, true);
   if (d.distance == kInfinity) return std::nullopt;

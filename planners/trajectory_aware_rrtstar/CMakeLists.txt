@@ -1,2 +1,3 @@
 mavplan_add_plugin(mavplan_trajectory_aware_rrtstar
-  SOURCES plugin.cpp trajectory_aware_rrtstar.cpp trajectory_aware_sampler.cpp)
+  SOURCES plugin.cpp trajectory_aware_rrtstar.cpp trajectory_aware_rrtconnect.cpp
+  trajectory_aware_sampler.cpp)

@@ -11,17 +11,7 @@ TrajectoryAwareRRTstar::TrajectoryAwareRRTstar(const ompl::base::SpaceInformatio
                                                const PlanningContext& context)
     : RRTstar(si), context_(context) {
   setName("TrajectoryAwareRRTstar");
-  // Units in the names: these are ours, not OMPL's.
-  Planner::declareParam<double>("trigger_distance_m", this, &TrajectoryAwareRRTstar::setTriggerDistance,
-                                &TrajectoryAwareRRTstar::getTriggerDistance, "0.:0.1:100.");
-  Planner::declareParam<double>("ball_radius_m", this, &TrajectoryAwareRRTstar::setBallRadius,
-                                &TrajectoryAwareRRTstar::getBallRadius, "0.01:0.1:100.");
-  Planner::declareParam<unsigned>("points_per_attempt", this, &TrajectoryAwareRRTstar::setPointsPerAttempt,
-                                  &TrajectoryAwareRRTstar::getPointsPerAttempt, "1:1:1000");
-  Planner::declareParam<unsigned>("attempts", this, &TrajectoryAwareRRTstar::setAttempts,
-                                  &TrajectoryAwareRRTstar::getAttempts, "0:1:10");
-  Planner::declareParam<double>("fail_safe_distance_m", this, &TrajectoryAwareRRTstar::setFailSafeDistance,
-                                &TrajectoryAwareRRTstar::getFailSafeDistance, "0.:0.1:100.");
+  declareTrajectoryAwareParams(params(), settings_);
   Planner::declareParam<double>("refine_time_s", this, &TrajectoryAwareRRTstar::setRefineTime,
                                 &TrajectoryAwareRRTstar::getRefineTime, "0.:0.1:3600.");
   addPlannerProgressProperty("refined samples INTEGER", [this] { return std::to_string(refinedSamples()); });
@@ -29,6 +19,13 @@ TrajectoryAwareRRTstar::TrajectoryAwareRRTstar(const ompl::base::SpaceInformatio
 
 std::uint64_t TrajectoryAwareRRTstar::refinedSamples() const {
   return refined_->load(std::memory_order_relaxed);
+}
+
+void TrajectoryAwareRRTstar::setup() {
+  RRTstar::setup();
+  if (!context_.obstacles) return;
+  context_.obstacles->prepare(RobotBody::sphere(settings_.trigger_distance_m));
+  context_.obstacles->prepare(RobotBody::sphere(settings_.fail_safe_distance_m));
 }
 
 void TrajectoryAwareRRTstar::clear() {

@@ -25,6 +25,9 @@ class TrajectoryAwareRRTstar : public ompl::geometric::RRTstar {
 
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
+  // Also builds what the obstacle query keeps for the refinement's probe spheres (the voxel
+  // grid's dilations), so the timed solve() does not.
+  void setup() override;
 
   void setTriggerDistance(double d) { settings_.trigger_distance_m = d; }
   double getTriggerDistance() const { return settings_.trigger_distance_m; }

@@ -22,6 +22,25 @@ TrajectoryAwareSampler::TrajectoryAwareSampler(const ompl::base::StateSpace* spa
       refined_(refined_counter ? std::move(refined_counter)
                                : std::make_shared<std::atomic<std::uint64_t>>(0)) {}
 
+void declareTrajectoryAwareParams(ompl::base::ParamSet& params, TrajectoryAwareSettings& s) {
+  // Units in the names: these are ours, not OMPL's.
+  auto real = [&params](const std::string& name, double& value, const std::string& range) {
+    params.declareParam<double>(
+        name, [&value](double v) { value = v; }, [&value] { return value; });
+    params[name].setRangeSuggestion(range);
+  };
+  auto count = [&params](const std::string& name, unsigned& value, const std::string& range) {
+    params.declareParam<unsigned>(
+        name, [&value](unsigned v) { value = v; }, [&value] { return value; });
+    params[name].setRangeSuggestion(range);
+  };
+  real("trigger_distance_m", s.trigger_distance_m, "0.:0.1:100.");
+  real("ball_radius_m", s.ball_radius_m, "0.01:0.1:100.");
+  count("points_per_attempt", s.points_per_attempt, "1:1:1000");
+  count("attempts", s.attempts, "0:1:10");
+  real("fail_safe_distance_m", s.fail_safe_distance_m, "0.:0.1:100.");
+}
+
 Vec3 TrajectoryAwareSampler::randomInBall(const Vec3& center, double radius) {
   // Uniform in the ball: a Gaussian direction and a radius ~ U^(1/3).
   Vec3 dir(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());

@@ -9,6 +9,7 @@
 // collision-checked; keeping OMPL's invariant that x_nearest is a vertex avoids that.)
 #include <mavplan/obstacle_query.hpp>
 
+#include <ompl/base/GenericParam.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -25,6 +26,11 @@ struct TrajectoryAwareSettings {
   unsigned attempts = 2;              // times the radius doubles after the first ball
   double fail_safe_distance_m = 0.5;  // candidates must be farther than this from any obstacle
 };
+
+// Declares the refinement's parameters (trigger_distance_m, ball_radius_m, points_per_attempt,
+// attempts, fail_safe_distance_m) on a planner's ParamSet, bound to `settings`, which must
+// outlive it (both planners pass their own member).
+void declareTrajectoryAwareParams(ompl::base::ParamSet& params, TrajectoryAwareSettings& settings);
 
 class TrajectoryAwareSampler : public ompl::base::StateSampler {
  public:
