@@ -8,7 +8,8 @@
 #     termination: first_solution (default: stop at the first exact solution, the paper's
 #                  setting for real-time replanning) | time_limit (keep improving until the limit)
 #     smooth:      bspline (default: the paper's B-spline, re-checked; falls back to shortcut,
-#                  then to the raw path if it would collide) | shortcut | none
+#                  then to the raw path if it would collide) | shortcut | shortcut_bspline
+#                  (shortcut first, then the B-spline: shorter, not the paper's) | none
 #     description: free text shown by `mavplan planners`
 #
 # One type may appear under several ids with different parameters.
@@ -35,7 +36,7 @@ planners:
   improved_rrtconnect:
     type: mavplan::TrajectoryAwareRRTConnect
     sampler: ellipsoid
-    smooth: bspline
+    smooth: shortcut_bspline
     description: the improved planner, bidirectional (X_reduced ellipsoid + trajectory-aware samples, RRT-Connect trees)
     params: {ball_radius_m: 4.0, points_per_attempt: 10, attempts: 2, fail_safe_distance_m: 0.5}
   astar:

@@ -430,6 +430,11 @@ TEST(SmoothPath, MethodsAndShortPaths) {
   const SmoothingResult shortcut = smoothPath(raw, Smoothing::Shortcut, *scene.world, body, si);
   EXPECT_EQ(shortcut.used, "shortcut");
   EXPECT_LE(pathLength(shortcut.path), pathLength(raw) + 1e-9);
+  const SmoothingResult both = smoothPath(raw, Smoothing::ShortcutBSpline, *scene.world, body, si);
+  EXPECT_EQ(both.used, "shortcut_bspline");
+  EXPECT_LT(pathLength(both.path), pathLength(spline.path)) << "the spline of the shortcut path is shorter";
+  EXPECT_EQ(both.path.front(), raw.front());
+  EXPECT_EQ(both.path.back(), raw.back());
   const SmoothingResult none = smoothPath(raw, Smoothing::None, *scene.world, body, si);
   EXPECT_EQ(none.used, "none");
   EXPECT_EQ(none.path, raw);
@@ -439,6 +444,7 @@ TEST(SmoothPath, MethodsAndShortPaths) {
   EXPECT_EQ(line.path, (Path3{raw[0], raw[1]}));
   EXPECT_STREQ(toString(Smoothing::BSpline), "bspline");
   EXPECT_STREQ(toString(Smoothing::Shortcut), "shortcut");
+  EXPECT_STREQ(toString(Smoothing::ShortcutBSpline), "shortcut_bspline");
   EXPECT_STREQ(toString(Smoothing::None), "none");
 }
 
@@ -479,7 +485,7 @@ TEST(SmoothPath, NeverReturnsACollidingPathOnRandomHuggingPolylines) {
       const auto raw_check = scene.truth.checkPath(raw, body);
       ASSERT_TRUE(raw_check.free) << "the raw path itself (FclWorld and the oracle disagree): "
                                   << raw_check.describe();
-      for (Smoothing method : {Smoothing::BSpline, Smoothing::Shortcut}) {
+      for (Smoothing method : {Smoothing::BSpline, Smoothing::Shortcut, Smoothing::ShortcutBSpline}) {
         const SmoothingResult s = smoothPath(raw, method, *scene.world, body, si);
         ++used[s.used];
         const auto check = scene.truth.checkPath(s.path, body);

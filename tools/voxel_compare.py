@@ -17,7 +17,8 @@ import os
 import statistics
 import sys
 
-ORDER = ["improved_rrtstar", "rrtconnect", "rrtstar", "bitstar", "astar"]
+ORDER = ["improved_rrtstar", "improved_rrtconnect", "rrtconnect", "rrtstar", "bitstar", "astar"]
+IMPROVED = ["improved_rrtstar", "improved_rrtconnect"]
 
 
 def rows(path):
@@ -87,6 +88,20 @@ def main():
             p, med(x["ms"] for x in g),
             "{:.3f}".format(med(x["ms"] for x in f)) if f else "—",
             book, fmt(gt), fmt(gf), fmt(fg), success, med(x["length"] for x in g), g[0]["runs"]))
+
+    # The improved planners' targets (issue 17), on the grid: time to first solution against
+    # RRT-Connect's in the same round, success within the 1 s limit, smoothed length / A*.
+    print()
+    print("| improved planner | median time / RRT-Connect's (per round) | success ≤ 1 s | smoothed length / A\\* |")
+    print("|---|---|---:|---:|")
+    for p in IMPROVED:
+        if p not in rounds[0]["grid"] or "rrtconnect" not in rounds[0]["grid"]:
+            continue
+        ratio = [r["grid"][p]["ms"] / r["grid"]["rrtconnect"]["ms"] for r in rounds]
+        print("| {} | **{:.2f}×** ({}) | {:.1f} % | {:.3f} |".format(
+            p, med(ratio), ", ".join("{:.2f}".format(x) for x in ratio),
+            100 * med(r["grid"][p]["success"] for r in rounds),
+            med(r["grid"][p]["length"] for r in rounds)))
 
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@
 # (build/bin/mavplan_textbook_ompl); see docs/bench/voxel/README.md.
 name: voxel
 kind: planning
-planners: [improved_rrtstar, rrtstar, bitstar, rrtconnect, astar]
+planners: [improved_rrtstar, improved_rrtconnect, rrtstar, bitstar, rrtconnect, astar]
 reference: astar
 worlds: [worlds/voxel/forest_box_*.yaml]
 runs: 10

@@ -4,7 +4,7 @@
 # Compared with voxel.yaml (the grid collider) and the textbook OMPL setup; docs/bench/voxel/README.md.
 name: voxel_fcl
 kind: planning
-planners: [improved_rrtstar, rrtstar, bitstar, rrtconnect, astar]
+planners: [improved_rrtstar, improved_rrtconnect, rrtstar, bitstar, rrtconnect, astar]
 reference: astar
 worlds: [worlds/voxel/fcl/forest_box_*.yaml]
 runs: 10

@@ -199,10 +199,11 @@ PlannerRegistry PlannerRegistry::fromNode(const ConfigNode& root,
                              ? Termination::FirstSolution
                              : Termination::TimeLimit;
     if (auto smooth = node.optional("smooth")) {
-      const std::string method = smooth->asChoice({"bspline", "shortcut", "none"});
-      inst.smoothing = method == "bspline"    ? Smoothing::BSpline
-                       : method == "shortcut" ? Smoothing::Shortcut
-                                              : Smoothing::None;
+      const std::string method = smooth->asChoice({"bspline", "shortcut", "shortcut_bspline", "none"});
+      inst.smoothing = method == "bspline"            ? Smoothing::BSpline
+                       : method == "shortcut"         ? Smoothing::Shortcut
+                       : method == "shortcut_bspline" ? Smoothing::ShortcutBSpline
+                                                      : Smoothing::None;
     }
     if (auto params = node.optional("params")) {
       // Validate each value on a real instance, so errors point at the exact line.

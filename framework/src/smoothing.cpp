@@ -18,6 +18,8 @@ const char* toString(Smoothing smoothing) {
       return "bspline";
     case Smoothing::Shortcut:
       return "shortcut";
+    case Smoothing::ShortcutBSpline:
+      return "shortcut_bspline";
     case Smoothing::None:
       return "none";
   }
@@ -67,6 +69,16 @@ SmoothingResult smoothPath(const Path3& raw, Smoothing method, const ObstacleQue
                            const RobotBody& body, const std::shared_ptr<ompl::base::SpaceInformation>& si,
                            double max_segment_m) {
   if (raw.size() >= 3) {
+    if (method == Smoothing::ShortcutBSpline) {
+      // The shortcut path is free (checked); its spline is re-checked like any other.
+      if (auto shortcut = shortcutSmooth(raw, obstacles, body, si)) {
+        if (shortcut->size() >= 3)
+          if (auto curve = bsplineSmooth(*shortcut, obstacles, body, max_segment_m))
+            return {*curve, "shortcut_bspline"};
+        return {*shortcut, "shortcut"};
+      }
+      if (auto curve = bsplineSmooth(raw, obstacles, body, max_segment_m)) return {*curve, "bspline"};
+    }
     if (method == Smoothing::BSpline)
       if (auto curve = bsplineSmooth(raw, obstacles, body, max_segment_m)) return {*curve, "bspline"};
     if (method == Smoothing::BSpline || method == Smoothing::Shortcut)

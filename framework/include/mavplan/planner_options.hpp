@@ -11,7 +11,9 @@ enum class Termination {
 };
 
 // What is done to a raw path (smoothing.hpp).
-enum class Smoothing { BSpline, Shortcut, None };
+// BSpline: the paper's B-spline through the raw path. ShortcutBSpline: OMPL's shortcutting first,
+// then the B-spline through the shortcut path (shorter; not the paper's pipeline).
+enum class Smoothing { BSpline, Shortcut, ShortcutBSpline, None };
 const char* toString(Smoothing smoothing);
 
 }  // namespace mavplan

@@ -38,7 +38,7 @@ struct PlannerInstance {
   std::string sampler_id;                     // empty: the space's default sampler
   std::map<std::string, std::string> params;  // OMPL ParamSet names -> values as text
   Termination termination = Termination::FirstSolution;
-  Smoothing smoothing = Smoothing::BSpline;  // `smooth:` bspline | shortcut | none
+  Smoothing smoothing = Smoothing::BSpline;  // `smooth:` bspline | shortcut | shortcut_bspline | none
   PluginEntry entry;
 };
 

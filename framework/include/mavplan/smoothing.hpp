@@ -15,8 +15,9 @@ namespace mavplan {
 
 struct SmoothingResult {
   Path3 path;
-  // What was actually returned: "bspline", "shortcut" or "none" (the raw path) — a B-spline
-  // that collides falls back to shortcutting, and that to the raw path.
+  // What was actually returned: "bspline", "shortcut", "shortcut_bspline" or "none" (the raw
+  // path) — a B-spline that collides falls back to shortcutting, and that to the raw path;
+  // shortcut_bspline falls back to the shortcut path, then to the B-spline of the raw path.
   std::string used;
 };
 
