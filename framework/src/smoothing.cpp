@@ -63,6 +63,23 @@ std::optional<Path3> shortcutSmooth(const Path3& raw, const ObstacleQuery& obsta
   return out;
 }
 
+// Greedy string pulling: from each kept point, the farthest point of the (densified) path that a
+// free straight segment reaches. Deterministic; every kept segment has passed isSegmentFree.
+// O(n²) segment checks in the worst case, n = the densified path's points.
+Path3 pullString(const Path3& raw, const ObstacleQuery& obstacles, const RobotBody& body,
+                 double max_segment_m) {
+  const Path3 dense = densify(raw, max_segment_m);
+  Path3 out{dense.front()};
+  std::size_t from = 0;
+  while (from + 1 < dense.size()) {
+    std::size_t to = dense.size() - 1;
+    while (to > from + 1 && !obstacles.isSegmentFree(dense[from], dense[to], body)) --to;
+    out.push_back(dense[to]);
+    from = to;
+  }
+  return out;
+}
+
 }  // namespace
 
 SmoothingResult smoothPath(const Path3& raw, Smoothing method, const ObstacleQuery& obstacles,
@@ -70,12 +87,14 @@ SmoothingResult smoothPath(const Path3& raw, Smoothing method, const ObstacleQue
                            double max_segment_m) {
   if (raw.size() >= 3) {
     if (method == Smoothing::ShortcutBSpline) {
-      // The shortcut path is free (checked); its spline is re-checked like any other.
-      if (auto shortcut = shortcutSmooth(raw, obstacles, body, si)) {
-        if (shortcut->size() >= 3)
-          if (auto curve = bsplineSmooth(*shortcut, obstacles, body, max_segment_m))
+      // The pulled string is free by construction (each segment checked; the densified raw
+      // path's own steps are free, so the pull always advances); its spline is re-checked.
+      const Path3 pulled = pullString(raw, obstacles, body, max_segment_m);
+      if (polylineFree(pulled, obstacles, body)) {
+        if (pulled.size() >= 3)
+          if (auto curve = bsplineSmooth(pulled, obstacles, body, max_segment_m))
             return {*curve, "shortcut_bspline"};
-        return {*shortcut, "shortcut"};
+        return {pulled, "shortcut"};
       }
       if (auto curve = bsplineSmooth(raw, obstacles, body, max_segment_m)) return {*curve, "bspline"};
     }

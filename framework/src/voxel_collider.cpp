@@ -431,39 +431,68 @@ std::optional<VoxelCollider::Distance> VoxelCollider::distanceTo(const Vec3& p, 
       if (lo[i] > hi[i]) return whole;
     }
     const std::int64_t kx = std::clamp<std::int64_t>(key[0] - origin_[0], lo[0], hi[0]);
-    for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
-      const double gz = gapOn(2, z);
-      if (gz * gz >= best2) continue;
-      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
-        const double gy = gapOn(1, y), gyz2 = gy * gy + gz * gz;
-        if (gyz2 >= best2) continue;
-        const std::uint64_t* row = occupied_.words.data() + occupied_.row(y, z);
-        // Nearest set bit at or right of kx, within hi[0].
-        for (std::int64_t w = kx >> 6; w <= hi[0] >> 6; ++w) {
-          std::uint64_t bits = row[w];
-          if (w == kx >> 6) bits &= ~std::uint64_t{0} << (kx & 63);
-          if (bits == 0) continue;
-          const std::int64_t x = w * 64 + __builtin_ctzll(bits);
-          if (x <= hi[0]) consider(x, y, z, gyz2);
-          break;
-        }
-        // Nearest set bit left of kx, within lo[0].
-        for (std::int64_t w = (kx - 1) >> 6; kx > lo[0] && w >= lo[0] >> 6; --w) {
-          std::uint64_t bits = row[w];
-          if (w == (kx - 1) >> 6 && ((kx - 1) & 63) != 63)
-            bits &= (std::uint64_t{1} << (((kx - 1) & 63) + 1)) - 1;
-          if (bits == 0) continue;
-          const std::int64_t x = w * 64 + 63 - __builtin_clzll(bits);
-          if (x >= lo[0]) consider(x, y, z, gyz2);
-          break;
-        }
+    auto scanRow = [&](std::int64_t y, std::int64_t z, double gyz2) {
+      const std::uint64_t* row = occupied_.words.data() + occupied_.row(y, z);
+      // Nearest set bit at or right of kx, within hi[0].
+      for (std::int64_t w = kx >> 6; w <= hi[0] >> 6; ++w) {
+        std::uint64_t bits = row[w];
+        if (w == kx >> 6) bits &= ~std::uint64_t{0} << (kx & 63);
+        if (bits == 0) continue;
+        const std::int64_t x = w * 64 + __builtin_ctzll(bits);
+        if (x <= hi[0]) consider(x, y, z, gyz2);
+        break;
       }
+      // Nearest set bit left of kx, within lo[0].
+      for (std::int64_t w = (kx - 1) >> 6; kx > lo[0] && w >= lo[0] >> 6; --w) {
+        std::uint64_t bits = row[w];
+        if (w == (kx - 1) >> 6 && ((kx - 1) & 63) != 63)
+          bits &= (std::uint64_t{1} << (((kx - 1) & 63) + 1)) - 1;
+        if (bits == 0) continue;
+        const std::int64_t x = w * 64 + 63 - __builtin_clzll(bits);
+        if (x >= lo[0]) consider(x, y, z, gyz2);
+        break;
+      }
+    };
+    // Rows outwards from p's row in z and in y, each direction stopping at the first row whose
+    // own gap is no better than the best found (the gap only grows further out).
+    const std::int64_t kz = std::clamp<std::int64_t>(key[2] - origin_[2], lo[2], hi[2]);
+    const std::int64_t ky = std::clamp<std::int64_t>(key[1] - origin_[1], lo[1], hi[1]);
+    auto scanPlane = [&](std::int64_t z) {
+      const double gz = gapOn(2, z), gz2 = gz * gz;
+      if (gz2 >= best2) return false;
+      for (std::int64_t y = ky; y <= hi[1]; ++y) {
+        const double gy = gapOn(1, y), gyz2 = gy * gy + gz2;
+        if (gyz2 >= best2) break;
+        scanRow(y, z, gyz2);
+      }
+      for (std::int64_t y = ky - 1; y >= lo[1]; --y) {
+        const double gy = gapOn(1, y), gyz2 = gy * gy + gz2;
+        if (gyz2 >= best2) break;
+        scanRow(y, z, gyz2);
+      }
+      return true;
+    };
+    for (std::int64_t z = kz; z <= hi[2] && scanPlane(z); ++z) {
+    }
+    for (std::int64_t z = kz - 1; z >= lo[2] && scanPlane(z); --z) {
     }
     return whole;
   };
   // Doubling cubes until a voxel is found; then one cube out to the gap found settles it: a
-  // voxel outside the cube of radius R is at least R voxels from the box.
+  // voxel outside the cube of radius R is at least R voxels from the box. The first radius comes
+  // from the point body's clear-radius map when p lies on it: its nearest "maybe" cell is k
+  // cells away (L∞) and touches an occupied one, so a cube of k + 1 cells holds a voxel.
   std::int64_t r = 1;
+  if (const Dilation& point = dilationFor(RobotBody::sphere(0.0)); !point.clear_radius.empty()) {
+    std::int64_t c[3];
+    bool on_map = true;
+    const std::int64_t m[3] = {point.maybe.nx, point.maybe.ny, point.maybe.nz};
+    for (int i = 0; i < 3 && on_map; ++i) {
+      c[i] = key[i] - point.origin[i];
+      on_map = c[i] >= 0 && c[i] < m[i];
+    }
+    if (on_map) r = std::max<std::int64_t>(1, point.clear_radius[point.index(c[0], c[1], c[2])] + 1);
+  }
   for (;; r *= 2) {
     const bool whole = scan(r);
     if (best2 < std::numeric_limits<double>::infinity()) break;
