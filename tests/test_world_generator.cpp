@@ -227,6 +227,30 @@ TEST(WorldGenerator, NonDefaultOptionsAppearInTheCommand) {
   EXPECT_CONTAINS(g.yaml, "no command regenerates it");
 }
 
+TEST(WorldGenerator, ALongerForestStretchesBoundsTrunksAndGoal) {
+  ForestOptions f = mavplan::forestOfLength(20.0);
+  f.seed = 3;
+  f.count = 40;
+  f.min_gap_m = 1.3;
+  const GeneratedProblem g = mavplan::generateForest(f);
+  EXPECT_EQ(g.command, "mavplan generate forest --seed 3 --length 20 --count 40 --min-gap 1.3");
+  EXPECT_EQ(g.bounds.max, Vec3(20, 10, 5));
+  EXPECT_NEAR(g.goal.x(), 19.5, 0.5);  // (nudged to a free point at most a few cm away)
+  double far = 0.0;
+  for (const auto& c : g.cylinders) {
+    EXPECT_GE(c.center.x(), 1.5);
+    EXPECT_LE(c.center.x(), 18.5);
+    far = std::max(far, c.center.x());
+  }
+  EXPECT_GT(far, 10.0) << "trunks fill the longer band";
+  EXPECT_CONTAINS(mavplan::test::messageOf<ConfigError>([] { mavplan::forestOfLength(3.0); }), "--length");
+  EXPECT_EQ(mavplan::generateForest(f).yaml, g.yaml) << "deterministic";
+  const CliRun run = runCli("generate forest --seed 3 --length 20 --count 40 --min-gap 1.3");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, g.yaml);
+  EXPECT_EQ(runCli("generate forest --seed 3 --length 3").status, 2);
+}
+
 // Regression: the committed benchmark worlds are exactly what the generators give now.
 TEST(WorldGenerator, CommittedBenchmarkWorldsMatchTheGenerators) {
   const std::string dir = mavplan::test::sourceConfig("bench/worlds/");

@@ -111,9 +111,21 @@ void addGenerateCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   boxes->callback([o, &action] { action = [o] { return write(generateBoxes(o->boxes), *o); }; });
 
-  CLI::App* forest =
-      cmd->add_subcommand("forest", "10 x 10 x 5 m forest of full-height vertical trunks with a minimum gap");
+  CLI::App* forest = cmd->add_subcommand(
+      "forest",
+      "Forest of full-height vertical trunks with a minimum gap (10 x 10 x 5 m; --length stretches x)");
   ForestOptions& f = o->forest;
+  forest
+      ->add_option_function<double>(
+          "--length",
+          [&f](double length) {
+            const ForestOptions stretched = forestOfLength(length);
+            f.bounds = stretched.bounds;
+            f.trunk_x_max_m = stretched.trunk_x_max_m;
+            f.goal = stretched.goal;
+          },
+          "Forest length along x (m, >= 4; default 10): bounds, trunk band and goal stretch with it")
+      ->check(CLI::Range(4.0, 10000.0));
   addCommon(forest, *o, f.seed, f.count, f.robot_radius_m);
   forest->add_option("--min-radius", f.min_radius_m, "Smallest trunk radius (m), inclusive")
       ->check(kPositive)

@@ -300,6 +300,17 @@ GeneratedProblem generateBoxes(const BoxesOptions& o) {
   return p;
 }
 
+ForestOptions forestOfLength(double length_m) {
+  ForestOptions o;
+  if (!(length_m >= 4.0) || !std::isfinite(length_m))
+    throw ConfigError("forest: length (--length) must be a finite number >= 4 m, got " +
+                      std::to_string(length_m));
+  o.bounds.max.x() = length_m;
+  o.trunk_x_max_m = length_m - 1.5;
+  o.goal.x() = length_m - 0.5;
+  return o;
+}
+
 GeneratedProblem generateForest(const ForestOptions& o) {
   const std::string g = "forest";
   checkCount(o.count, g);
@@ -319,7 +330,9 @@ GeneratedProblem generateForest(const ForestOptions& o) {
   GeneratedProblem p;
   p.generator = g;
   p.seed = o.seed;
-  const ForestOptions d;
+  // Defaults of the same length: a stretched forest is still one CLI command (--length).
+  const double length = o.bounds.max.x();
+  const ForestOptions d = length >= 4.0 && std::isfinite(length) ? forestOfLength(length) : ForestOptions{};
   const bool expressible = o.bounds.min == d.bounds.min && o.bounds.max == d.bounds.max &&
                            o.resolution_m == d.resolution_m && o.start == d.start && o.goal == d.goal &&
                            o.nudge_search_m == d.nudge_search_m && o.trunk_x_min_m == d.trunk_x_min_m &&
@@ -327,6 +340,7 @@ GeneratedProblem generateForest(const ForestOptions& o) {
                            o.max_tries_per_trunk == d.max_tries_per_trunk;
   if (expressible) {
     p.command = "mavplan generate forest --seed " + std::to_string(o.seed);
+    if (length != ForestOptions{}.bounds.max.x()) p.command += " --length " + text(length);
     if (o.count != d.count) p.command += " --count " + std::to_string(o.count);
     if (min_r != toUm(d.min_radius_m, g, "")) p.command += " --min-radius " + text(min_r);
     if (max_r != toUm(d.max_radius_m, g, "")) p.command += " --max-radius " + text(max_r);

@@ -181,7 +181,9 @@ class RadixQueue {
   };
   bool empty() const { return size_ == 0; }
   void push(Cost f, std::uint64_t index) {
-    buckets_[bucketOf(f)].push_back({f, index});
+    // f >= last_ always holds (see above); were it ever broken, the entry would go to bucket 0
+    // (popped next) rather than break the buckets' invariant, which redistribution relies on.
+    buckets_[bucketOf(std::max(f, last_))].push_back({f, index});
     ++size_;
   }
   Entry pop() {

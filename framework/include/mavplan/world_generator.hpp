@@ -58,6 +58,10 @@ struct ForestOptions {
   double nudge_search_m = 3.0;
 };
 
+// The default forest stretched along x to `length_m` (>= 4 m): bounds [0, length] × [0, 10] ×
+// [0, 5], trunks in x [1.5, length - 1.5], goal (length - 0.5, 5, 2.5). `--length` on the CLI.
+ForestOptions forestOfLength(double length_m);
+
 struct GeneratedBox {
   Vec3 center;
   Vec3 size_m;  // full edge lengths
