@@ -237,15 +237,87 @@ TEST(TrajectoryEstimatorSpeed, SlowsForCornersAndTheEnd) {
   c.obs_avoid_distance_m = 4.0;
   TrajectoryEstimator straight({{0, 0, 2}, {40, 0, 2}}, c);
   straight.update(Vec3(0, 0, 2), nullptr);
-  EXPECT_NEAR(straight.speedLimit(Vec3(0, 0, 2), 2.0, 1.0), 2.0, 1e-9);
+  EXPECT_NEAR(straight.speedLimit(Vec3(0, 0, 2), {2.0, 1.0, 1.0, 0.0}), 2.0, 1e-9);
   // Near the end: v^2 = 2 a d.
   for (double x = 0; x < 39; x += 0.25) straight.update(Vec3(x, 0, 2), nullptr);
-  EXPECT_LT(straight.speedLimit(Vec3(39, 0, 2), 2.0, 1.0), std::sqrt(2.0 * 1.0 * 1.0) + 1e-6);
+  EXPECT_LT(straight.speedLimit(Vec3(39, 0, 2), {2.0, 1.0, 1.0, 0.0}), std::sqrt(2.0 * 1.0 * 1.0) + 1e-6);
   // A right-angle corner 1 m ahead limits the speed; 10 m ahead it does not.
   TrajectoryEstimator corner({{0, 0, 2}, {10, 0, 2}, {10, 10, 2}}, c);
   corner.update(Vec3(0, 0, 2), nullptr);
-  EXPECT_NEAR(corner.speedLimit(Vec3(0, 0, 2), 2.0, 1.0), 2.0, 1e-9);
+  EXPECT_NEAR(corner.speedLimit(Vec3(0, 0, 2), {2.0, 1.0, 1.0, 0.0}), 2.0, 1e-9);
   for (double x = 0; x <= 9.0; x += 0.25) corner.update(Vec3(x, 0, 2), nullptr);
-  EXPECT_LT(corner.speedLimit(Vec3(9.0, 0, 2), 2.0, 1.0), 1.8);
+  EXPECT_LT(corner.speedLimit(Vec3(9.0, 0, 2), {2.0, 1.0, 1.0, 0.0}), 1.8);
+}
+}  // namespace
+
+namespace {
+using mavplan::Path3;
+using mavplan::Vec3;
+using namespace mavplan::executive;
+
+// A quarter circle of radius `r` at z = 2 from (0, 0) to (r, r), after a straight run in.
+Path3 arcWaypoints(double r) {
+  Path3 w{{-10, 0, 2}};
+  for (int i = 0; i <= 90; i += 3) {
+    const double a = i * M_PI / 180.0;
+    w.emplace_back(r * std::sin(a), r - r * std::cos(a), 2);
+  }
+  return w;
+}
+
+TEST(TrajectoryEstimatorSpeed, TheTurnCapIsSqrtOfLateralAccelTimesRadiusWhateverThePointSpacing) {
+  const double r = 3.0, a_lat = 1.0;
+  for (double step : {0.05, 0.5}) {  // T_target's spacing
+    EstimatorConfig c;
+    c.spline_step_m = step;
+    c.split_distance_m = 0.5;
+    c.replanning_distance_m = 8.0;
+    c.obs_avoid_distance_m = 4.0;
+    TrajectoryEstimator est(arcWaypoints(r), c);
+    const Vec3 p(r * std::sin(0.3), r - r * std::cos(0.3), 2);  // on the arc
+    for (double x = -10; x < 0; x += 0.25) est.update(Vec3(x, 0, 2), nullptr);
+    est.update(p, nullptr);
+    const Vec3 tangent(std::cos(0.3), std::sin(0.3), 0);  // flying along the arc
+    const double limit = est.speedLimit(p, {10.0, 2.0, a_lat, 0.0}, tangent);
+    EXPECT_NEAR(limit, std::sqrt(a_lat * r), 0.1 * std::sqrt(a_lat * r)) << "spacing " << step;
+  }
+}
+
+TEST(TrajectoryEstimatorSpeed, TheTurnFromTheDirectionOfTravelOntoThePathSlowsIt) {
+  EstimatorConfig c;
+  c.replanning_distance_m = 8.0;
+  c.obs_avoid_distance_m = 4.0;
+  TrajectoryEstimator est({{0, 0, 2}, {20, 0, 2}}, c);
+  est.update(Vec3(0, 0, 2), nullptr);
+  const TrajectoryEstimator::SpeedLimits limits{2.0, 2.0, 1.0, 0.5};
+  EXPECT_NEAR(est.speedLimit(Vec3(0, 0, 2), limits, Vec3(1.5, 0, 0)), 2.0, 1e-9);  // along the path
+  // Flying across it (a new T_online at right angles): a 90° turn within the chord.
+  EXPECT_LT(est.speedLimit(Vec3(0, 0, 2), limits, Vec3(0, 1.5, 0)), 1.0);
+  EXPECT_NEAR(est.speedLimit(Vec3(0, 0, 2), limits, Vec3(0, 0.05, 0)), 2.0, 1e-9);  // hovering: no heading
+}
+
+TEST(TrajectoryEstimatorSpeed, TheTurnLeadStartsTheBrakingEarlier) {
+  EstimatorConfig c;
+  c.replanning_distance_m = 8.0;
+  c.obs_avoid_distance_m = 4.0;
+  TrajectoryEstimator corner({{0, 0, 2}, {10, 0, 2}, {10, 10, 2}}, c);
+  for (double x = 0; x <= 7.0; x += 0.25) corner.update(Vec3(x, 0, 2), nullptr);
+  const double no_lead = corner.speedLimit(Vec3(7.0, 0, 2), {3.0, 2.0, 1.0, 0.0});
+  const double lead = corner.speedLimit(Vec3(7.0, 0, 2), {3.0, 2.0, 1.0, 0.5});
+  EXPECT_LT(lead, no_lead - 0.2);
+  EXPECT_GT(lead, 0.0);
+}
+
+TEST(TrajectoryEstimatorTracking, CrossTrackIsTheDistanceFromThePathBeingFollowed) {
+  EstimatorConfig c;
+  c.replanning_distance_m = 8.0;
+  c.obs_avoid_distance_m = 4.0;
+  TrajectoryEstimator est({{0, 0, 2}, {20, 0, 2}}, c);
+  EXPECT_TRUE(std::isnan(est.crossTrackError(Vec3(0, 0, 2), 2.0)));  // no window yet
+  for (double x = 0; x <= 5.0; x += 0.25) est.update(Vec3(x, 0, 2), nullptr);
+  // Points are popped delta_m before the vehicle reaches them: on the line it is 0 anyway.
+  EXPECT_NEAR(est.crossTrackError(Vec3(5.0, 0, 2), 2.0), 0.0, 1e-9);
+  EXPECT_NEAR(est.crossTrackError(Vec3(5.0, 0.3, 2), 2.0), 0.3, 1e-9);
+  EXPECT_NEAR(est.crossTrackError(Vec3(5.0, 0, 2.4), 2.0), 0.4, 1e-9);
 }
 }  // namespace

@@ -138,6 +138,54 @@ TEST(Fly, AMovingObstacleCrossesThePathMotionAware) {
 
 // The speed cap (docs/reliability.md): a config asking for more flies at the cap, with a
 // warning; a sensor that cannot see far enough, or scans too slowly, refuses before take-off.
+// A 10 m out-and-back with a 2 m wide U-turn in open space: the turn speed cap
+// (controller.max_lateral_accel_mps2, turn_lead_s) keeps the flown path within kHairpinBoundM of
+// T_target (docs/tracking.md states the bound); the turn taken at max_accel_mps2 with no lead,
+// as before the cap, swings wide of it.
+constexpr double kHairpinBoundM = 0.25;
+MissionResult flyHairpin(const std::string& controller_extra) {
+  write("hairpin_world.yaml", "bounds: {min: [-5, -10, 0], max: [20, 10, 10]}\nground: true\n");
+  const std::string tag = controller_extra.empty() ? "capped" : "uncapped";
+  const std::string mission = write("hairpin_" + tag + ".yaml", R"(name: hairpin
+drone: {type: mavplan::SimDrone, params: {world_file: hairpin_world.yaml, real_time_factor: 6}}
+map: {type: mavplan::RTreeMap}
+planner: rrtconnect
+planners: )" + std::string(MAVPLAN_SOURCE_DIR) + R"(/config/planners.yaml
+estimator: {replanning_distance_m: 8.0, obs_avoid_distance_m: 5.0, delta_m: 0.6}
+controller: {max_speed_mps: 2.5, max_accel_mps2: 2.0)" + controller_extra +
+                                                                    R"(}
+timeouts: {mission_s: 120}
+waypoints: [[0, 0, 2], [10, 0, 2], [10, 2, 2], [0, 2, 2]]
+)");
+  MissionOptions options;
+  options.speed = kSpeed;
+  return runMission(loadMission(mission), options);
+}
+
+TEST(Fly, TheTurnSpeedCapKeepsAHairpinWithinItsStatedBound) {
+  const MissionResult capped = flyHairpin("");
+  ASSERT_TRUE(capped.reached_goal) << capped.reason;
+  EXPECT_GT(capped.cross_track_m.count, 100u);  // every Following cycle is measured
+  EXPECT_LE(capped.cross_track_m.max, kHairpinBoundM);
+  const MissionResult uncapped = flyHairpin(", max_lateral_accel_mps2: 2.0, turn_lead_s: 0");
+  ASSERT_TRUE(uncapped.reached_goal) << uncapped.reason;
+  EXPECT_GT(uncapped.cross_track_m.max, kHairpinBoundM);
+  // The lateral acceleration the commands asked for stays near the cap: |dv/dt x v| / |v|.
+  double peak = 0.0;
+  const auto& cmds = capped.run.commands;
+  for (std::size_t i = 2; i < cmds.size(); ++i) {
+    const double dt = cmds[i].t_s - cmds[i - 2].t_s;
+    const mavplan::Vec3 v = cmds[i - 1].command.velocity_mps;
+    if (dt <= 0.0 || v.norm() < 0.5 || cmds[i].t_s < capped.run.takeoff_s + 1.0) continue;
+    const mavplan::Vec3 acc = (cmds[i].command.velocity_mps - cmds[i - 2].command.velocity_mps) / dt;
+    peak = std::max(peak, acc.cross(v).norm() / v.norm());
+  }
+  EXPECT_LE(peak, 2.0 + 1e-6);  // max_accel_mps2 bounds it in any case
+  EXPECT_GT(peak, 0.2);         // the U-turn was flown as a turn
+  std::cout << "hairpin cross-track max: capped " << capped.cross_track_m.max << " m, uncapped "
+            << uncapped.cross_track_m.max << " m; peak commanded lateral acceleration " << peak << " m/s^2\n";
+}
+
 TEST(Fly, NoConfigFliesFasterThanTheVehicleCanStopInsideWhatItHasSeen) {
   MissionSpec spec = loadMission(shortMission(true, false));
   spec.executive.controller.max_speed_mps = 10.0;

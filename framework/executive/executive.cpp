@@ -384,11 +384,14 @@ struct Executive::Impl {
   }
 
   // ---------------------------------------------------------------- estimator thread
-  void publishTarget(bool hold, const Vec3* p = nullptr, const ObstacleQuery* mapped = nullptr) {
+  void publishTarget(bool hold, const Vec3* p = nullptr, const ObstacleQuery* mapped = nullptr,
+                     const Vec3& velocity = Vec3::Zero()) {
     CommandTarget t;
-    if (p)
-      t.speed_limit_mps =
-          estimator->speedLimit(*p, config.controller.max_speed_mps, config.controller.max_accel_mps2);
+    if (p) {
+      const ControllerConfig& c = config.controller;
+      t.speed_limit_mps = estimator->speedLimit(
+          *p, {c.max_speed_mps, c.max_accel_mps2, c.max_lateral_accel_mps2, c.turn_lead_s}, velocity);
+    }
     t.next = estimator->next();
     if (p && mapped && t.next && config.clearance_brake_mps2 > 0.0)
       t.speed_limit_mps = std::min(
@@ -555,8 +558,10 @@ struct Executive::Impl {
         Impl& self;
         double t_s;
         WallClock::time_point start = WallClock::now();
+        float cross_track_m = std::numeric_limits<float>::quiet_NaN();
         ~CycleTimer() {
-          const CycleSample c{t_s, static_cast<float>(1e3 * wallSeconds(start, WallClock::now()))};
+          const CycleSample c{t_s, static_cast<float>(1e3 * wallSeconds(start, WallClock::now())),
+                              cross_track_m};
           if (self.sink)
             self.sink->cycle(c);
           else
@@ -663,7 +668,10 @@ struct Executive::Impl {
         publishTarget(true);
         continue;
       }
-      publishTarget(after.hold, &p, mapped.get());
+      publishTarget(after.hold, &p, mapped.get(), odom->velocity_mps);
+      if (memory.state == ExecState::Following && !after.hold)
+        timer.cross_track_m =
+            static_cast<float>(est.crossTrackError(p, 2.0 * config.estimator.delta_m + 1.0));
 
       if (progress && now >= next_progress) {
         next_progress = now + 1.0;

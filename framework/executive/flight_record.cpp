@@ -32,7 +32,7 @@ struct StreamingFlightRecord::Impl {
   std::optional<double> takeoff_s, end_s;
   std::optional<Vec3> last_airborne;
   Totals totals;
-  StreamingPercentiles cycle_ms;
+  StreamingPercentiles cycle_ms, cross_track_m;
 
   Impl(const std::string& dir, std::size_t kept)
       : trajectory(dir + "/trajectory.csv", csv::kTrajectoryHeader),
@@ -75,6 +75,7 @@ void StreamingFlightRecord::cycle(const CycleSample& c) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   csv::row(impl_->cycles.out, c);
   impl_->cycle_ms.add(c.wall_ms);
+  impl_->cross_track_m.add(c.cross_track_m);  // NaN (not Following) is not counted
   ++impl_->totals.cycles;
 }
 
@@ -104,6 +105,7 @@ StreamingFlightRecord::Totals StreamingFlightRecord::totals() {
   Totals t = impl_->totals;
   t.flown = impl_->flown.items();
   t.cycle_ms = impl_->cycle_ms.get();
+  t.cross_track_m = impl_->cross_track_m.get();
   return t;
 }
 

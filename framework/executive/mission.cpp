@@ -269,13 +269,17 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
     out.run.trajectory = std::move(totals.flown);
     out.distance_m = totals.airborne_distance_m;
     out.estimator_cycle_ms = totals.cycle_ms;
+    out.cross_track_m = totals.cross_track_m;
     airborne_commands = totals.airborne_commands;
   } else {
     out.distance_m = trajectoryLength(out.run.trajectory, out.run.takeoff_s);
     std::vector<double> cycle_ms;
     cycle_ms.reserve(out.run.cycles.size());
-    for (const auto& c : out.run.cycles) cycle_ms.push_back(c.wall_ms);
+    std::vector<double> cross_track;  // NaN outside Following: percentiles() skips it
+    for (const auto& c : out.run.cycles)
+      cycle_ms.push_back(c.wall_ms), cross_track.push_back(c.cross_track_m);
     out.estimator_cycle_ms = percentiles(std::move(cycle_ms));
+    out.cross_track_m = percentiles(std::move(cross_track));
     for (const auto& c : out.run.commands)
       airborne_commands += c.t_s >= out.run.takeoff_s && c.t_s <= out.run.end_s;
   }

@@ -69,6 +69,10 @@ std::string summaryJson(const MissionResult& r) {
                              {"p99", jsonNumber(cycles.p99)},
                              {"max", jsonNumber(cycles.max)},
                              {"count", cycles.count}};
+  j["cross_track_m"] = {{"p50", jsonNumber(r.cross_track_m.p50)},
+                        {"p99", jsonNumber(r.cross_track_m.p99)},
+                        {"max", jsonNumber(r.cross_track_m.max)},
+                        {"count", r.cross_track_m.count}};
   j["clouds"] = r.run.clouds;
   j["cloud_to_map_ms"] = {{"p50", jsonNumber(r.run.cloud_to_map_ms.p50)},
                           {"p99", jsonNumber(r.run.cloud_to_map_ms.p99)},

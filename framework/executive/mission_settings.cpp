@@ -44,7 +44,13 @@ const SettingTable<ControllerConfig>& controllerSettings() {
   static const SettingTable<C> table{
       {"max_speed_mps", &C::max_speed_mps, "m/s", 0.01, 100, "speed limit of the velocity command"},
       {"max_accel_mps2", &C::max_accel_mps2, "m/s²", 0.01, 100,
-       "change of the command per second; also slows for turns (v² = a/curvature) and the goal (v² = 2ad)"},
+       "change of the command per second; the braking for turns and the goal (v² = 2ad)"},
+      {"max_lateral_accel_mps2", &C::max_lateral_accel_mps2, "m/s²", 0.01, 100,
+       "turn speed cap: v² = a_lat / curvature of the path ahead (at most max_accel_mps2 is useful: the "
+       "command's change per second also turns it)"},
+      {"turn_lead_s", &C::turn_lead_s, "s", 0.0, 10,
+       "the braking for a turn starts this much earlier: the command's ramp and the vehicle's response "
+       "lag behind the speed limit"},
       {"max_yaw_rate_rps", &C::max_yaw_rate_rps, "rad/s", 0.01, 100,
        "yaw-rate limit; the yaw rate turns the vehicle to face its travel"},
       {"yaw_gain_per_s", &C::yaw_gain_per_s, "1/s", 0.01, 100,

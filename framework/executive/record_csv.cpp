@@ -16,7 +16,11 @@ void row(std::ostream& f, const CommandSample& c) {
     << (c.hold ? 1 : 0) << '\n';
 }
 
-void row(std::ostream& f, const CycleSample& c) { f << c.t_s << ',' << c.wall_ms << '\n'; }
+void row(std::ostream& f, const CycleSample& c) {
+  f << c.t_s << ',' << c.wall_ms << ',';
+  if (std::isfinite(c.cross_track_m)) f << c.cross_track_m;
+  f << '\n';
+}
 
 void row(std::ostream& f, const ExecEvent& e) {
   f << e.t_s << ',' << e.type << ',';

@@ -10,7 +10,7 @@ namespace mavplan::executive::csv {
 
 inline const char* kTrajectoryHeader = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,yaw_rad\n";
 inline const char* kCommandsHeader = "t_s,vx_mps,vy_mps,vz_mps,yaw_rate_rps,state,hold\n";
-inline const char* kCyclesHeader = "t_s,wall_ms\n";
+inline const char* kCyclesHeader = "t_s,wall_ms,cross_track_m\n";
 inline const char* kEventsHeader = "t_s,type,latency_ms,planner_time_ms,detail\n";
 
 void row(std::ostream& f, const TrajectorySample& s);

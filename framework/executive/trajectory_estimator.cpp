@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace mavplan::executive {
 
@@ -110,34 +112,106 @@ double TrajectoryEstimator::distanceToGo(const Vec3& p) const {
   return d;
 }
 
-double TrajectoryEstimator::speedLimit(const Vec3& p, double max_speed_mps, double max_accel_mps2) const {
-  const double horizon = max_speed_mps * max_speed_mps / (2.0 * max_accel_mps2) + 2.0;
-  Path3 ahead{p};
-  double along = 0.0;
-  for (const auto* part : {&online_, &rest_}) {
+double TrajectoryEstimator::speedLimit(const Vec3& p, const SpeedLimits& limits, const Vec3& velocity) const {
+  const double max_speed_mps = limits.max_speed_mps, max_accel_mps2 = limits.max_accel_mps2;
+  const double lead_at = max_accel_mps2 * limits.turn_lead_s;
+  // The speed from which the vehicle, `dist` before a turn needing at most v_turn^2, still makes
+  // it: v t + (v^2 - v_turn^2) / (2 a) = dist, flown at v for the lead time, then braking.
+  auto before = [&](double v_turn2, double dist) {
+    return std::max(std::sqrt(v_turn2),
+                    -lead_at + std::sqrt(lead_at * lead_at + v_turn2 + 2.0 * max_accel_mps2 * dist));
+  };
+  if (online_.empty()) return 0.0;
+  const double to_next = (online_.front() - p).norm();
+  const double horizon =
+      max_speed_mps * max_speed_mps / (2.0 * max_accel_mps2) + max_speed_mps * limits.turn_lead_s + 2.0;
+  // The path through the points passed (popped up to delta_m before the vehicle reached them,
+  // so it is among them) and on, as far as braking from max_speed looks ahead.
+  Path3 path(passed_.begin(), passed_.end());
+  std::size_t known = path.size();  // points up to here are at or behind P_next
+  for (const auto* part : {&online_, &rest_})
     for (const Vec3& q : *part) {
-      if (along > horizon) break;
-      if ((q - ahead.back()).norm() < 1e-6) continue;
-      along += (q - ahead.back()).norm();
-      ahead.push_back(q);
+      if (path.size() > known && (q - path[known]).norm() > horizon + to_next) break;
+      if (!path.empty() && (q - path.back()).norm() < 1e-6) continue;
+      path.push_back(q);
     }
-  }
   double limit = max_speed_mps;
-  double dist = 0.0;
-  for (std::size_t i = 1; i < ahead.size(); ++i) {
-    dist += (ahead[i] - ahead[i - 1]).norm();
-    if (i + 1 < ahead.size()) {
-      const Vec3 a = ahead[i] - ahead[i - 1], b = ahead[i + 1] - ahead[i];
-      const double angle = std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0));
-      const double curvature = angle / std::max(0.5 * (a.norm() + b.norm()), 0.1);
-      if (curvature > 1e-6) {
-        const double v_turn = std::sqrt(max_accel_mps2 / curvature);
-        limit = std::min(limit, std::sqrt(v_turn * v_turn + 2.0 * max_accel_mps2 * dist));
-      }
-    }
+
+  // Curvature from the turn between the chords kTurnChordM behind and ahead of each point, every
+  // kTurnStepM: 1/R on an arc of radius R whatever the spacing of the path's points (a replan's
+  // may be 5 cm apart, T_target's 0.5 m); a corner reads as a turn of radius kTurnChordM / angle.
+  constexpr double kTurnChordM = 0.5, kTurnStepM = 0.1;
+  std::vector<double> at_m{0.0};
+  for (std::size_t i = 1; i < path.size(); ++i) at_m.push_back(at_m.back() + (path[i] - path[i - 1]).norm());
+  // Where the vehicle is along it: its closest point (on the stretch before P_next, or the start).
+  double here_at = 0.0, closest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i <= std::min(known, path.size() - 1); ++i) {
+    const Vec3 ab = path[i] - path[i - 1];
+    const double f =
+        ab.squaredNorm() > 0.0 ? std::clamp((p - path[i - 1]).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    const double d = (path[i - 1] + f * ab - p).norm();
+    if (d < closest) closest = d, here_at = at_m[i - 1] + f * (at_m[i] - at_m[i - 1]);
   }
-  if (rest_.empty() && along <= horizon) limit = std::min(limit, std::sqrt(2.0 * max_accel_mps2 * dist));
+  auto pointAt = [&](double s) {
+    const auto up = std::upper_bound(at_m.begin() + 1, at_m.end() - 1, s);
+    const auto i = static_cast<std::size_t>(up - at_m.begin());  // s in [at_m[i - 1], at_m[i]]
+    const double len = at_m[i] - at_m[i - 1];
+    const double f = len > 0.0 ? std::clamp((s - at_m[i - 1]) / len, 0.0, 1.0) : 0.0;
+    return Vec3(path[i - 1] + f * (path[i] - path[i - 1]));
+  };
+  auto turn = [](const Vec3& a, const Vec3& b) {
+    if (a.norm() < 1e-9 || b.norm() < 1e-9) return 0.0;
+    return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0));
+  };
+  for (double s = std::max(kTurnChordM, here_at); path.size() >= 2 && s + kTurnChordM <= at_m.back();
+       s += kTurnStepM) {
+    const Vec3 here = pointAt(s);
+    const double curvature =
+        turn(here - pointAt(s - kTurnChordM), pointAt(s + kTurnChordM) - here) / kTurnChordM;
+    if (curvature < 1e-6) continue;
+    limit = std::min(limit, before(limits.max_lateral_accel_mps2 / curvature, s - here_at));
+  }
+
+  // Moving: the turn from the direction of travel onto the way to P_next (a new T_online may
+  // start at right angles to it, or behind), over that way's length or the chord, if longer.
+  constexpr double kMovingMps = 0.1;
+  if (velocity.allFinite() && velocity.norm() > kMovingMps && to_next > 1e-6) {
+    const double curvature = turn(velocity, online_.front() - p) / std::max(to_next, kTurnChordM);
+    if (curvature > 1e-6) limit = std::min(limit, std::sqrt(limits.max_lateral_accel_mps2 / curvature));
+  }
+  const double to_go = at_m.back() - here_at;
+  if (rest_.empty() && to_go <= horizon) limit = std::min(limit, std::sqrt(2.0 * max_accel_mps2 * to_go));
   return limit;
+}
+
+double TrajectoryEstimator::crossTrackError(const Vec3& p, double ahead_m) const {
+  if (online_.empty()) return std::numeric_limits<double>::quiet_NaN();
+  auto toSegment = [&p](const Vec3& a, const Vec3& b) {
+    const Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (a + s * ab - p).norm();
+  };
+  Vec3 prev = passed_.empty() ? online_.front() : passed_.front();
+  double best = (p - prev).norm(), along = 0.0;
+  for (const Vec3& q : passed_) best = std::min(best, toSegment(prev, q)), prev = q;
+  for (const Vec3& q : online_) {
+    best = std::min(best, toSegment(prev, q));
+    along += (q - prev).norm();
+    if (along >= ahead_m) break;
+    prev = q;
+  }
+  return best;
+}
+
+void TrajectoryEstimator::passed(const Vec3& q) {
+  passed_.push_back(q);
+  auto lengthFrom = [this](std::size_t i) {
+    double d = 0.0;
+    for (std::size_t k = i + 1; k < passed_.size(); ++k) d += (passed_[k] - passed_[k - 1]).norm();
+    return d;
+  };
+  while (passed_.size() > 2 && lengthFrom(1) >= config_.delta_m + 1.0) passed_.pop_front();
 }
 
 void TrajectoryEstimator::refill(const Vec3& p_current) {
@@ -156,6 +230,7 @@ EstimatorUpdate TrajectoryEstimator::update(const Vec3& p_current, const Obstacl
   EstimatorUpdate out;
   if (online_.empty()) refill(p_current);
   while (!online_.empty() && (p_current - online_.front()).norm() < config_.delta_m) {
+    passed(online_.front());
     online_.pop_front();
     ++out.popped;
     refill(p_current);
@@ -232,9 +307,10 @@ bool TrajectoryEstimator::applyReplan(std::uint64_t id, const Path3& projected, 
       tail.assign(online_.begin() + static_cast<std::ptrdiff_t>(i) + 1, online_.end());
       break;
     }
-  online_.assign(
-      dense.begin() + static_cast<std::ptrdiff_t>(closest + 1 < dense.size() ? closest + 1 : closest),
-      dense.end());
+  const std::size_t first = closest + 1 < dense.size() ? closest + 1 : closest;
+  passed_.clear();
+  for (std::size_t i = 0; i < first; ++i) passed(dense[i]);
+  online_.assign(dense.begin() + static_cast<std::ptrdiff_t>(first), dense.end());
   online_.insert(online_.end(), tail.begin(), tail.end());
   return true;
 }

@@ -11,6 +11,11 @@ namespace mavplan::executive {
 struct ControllerConfig {
   double max_speed_mps = 2.0;
   double max_accel_mps2 = 2.0;
+  // Turns: the speed at a point of curvature k is at most sqrt(max_lateral_accel_mps2 / k), and
+  // the braking for it starts turn_lead_s earlier than the braking distance alone says (the
+  // command's ramp and the vehicle's response lag behind the limit). See docs/tracking.md.
+  double max_lateral_accel_mps2 = 1.0;
+  double turn_lead_s = 0.5;
   double max_yaw_rate_rps = 1.0;
   double yaw_gain_per_s = 1.5;     // yaw rate = gain * heading error, then limited
   double min_yaw_speed_mps = 0.2;  // below this horizontal speed the heading is held

@@ -138,6 +138,9 @@ struct ReplanRecord {
 struct CycleSample {
   double t_s = 0.0;
   float wall_ms = 0.0f;
+  // Following cycles only (else NaN): P_current's distance from the path being followed
+  // (TrajectoryEstimator::crossTrackError), how closely the vehicle tracks its plan.
+  float cross_track_m = std::numeric_limits<float>::quiet_NaN();
 };
 
 // Where a flight's samples go as they arise (Executive::setRecordSink). Without a sink the

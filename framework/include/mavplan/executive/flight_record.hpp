@@ -32,6 +32,7 @@ class StreamingFlightRecord final : public FlightRecordSink {
     double airborne_distance_m = 0.0;     // every sample from take-off on
     std::size_t airborne_commands = 0;    // from take-off to the end
     Percentiles cycle_ms;                 // within 0.5 % (StreamingPercentiles)
+    Percentiles cross_track_m;            // Following cycles, within 0.5 %
     std::size_t trajectory_samples = 0, commands = 0, cycles = 0, events = 0;
   };
   // Flushes the files and returns what the record holds so far (after the flight: the whole

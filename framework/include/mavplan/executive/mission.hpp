@@ -96,6 +96,7 @@ struct MissionResult {
   std::string reason;
   DroneCounters drone_counters;    // what the drone backend received and dropped (DroneInterface::counters)
   Percentiles estimator_cycle_ms;  // wall time of each estimator cycle's work
+  Percentiles cross_track_m;       // P_current from the path followed, Following cycles
   double process_cpu_s = 0.0;      // CPU (user + system) of this process during the flight
   // The CSV logs were streamed to MissionOptions::record_dir; `run` then holds a thinned
   // trajectory (at most 4,096 samples, even over the flight), no commands, cycles or events.

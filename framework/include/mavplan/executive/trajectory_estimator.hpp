@@ -82,10 +82,22 @@ class TrajectoryEstimator {
   bool nextIsFinal() const { return rest_.empty() && online_.size() == 1; }
   // Remaining path length from `p` through T_online and T_rest.
   double distanceToGo(const Vec3& p) const;
-  // The speed at `p` from which the vehicle can still follow the path ahead with at most
-  // `max_accel_mps2` along and across it: slows for turns (v^2 = a / curvature) and for the
-  // end of the trajectory (v^2 = 2 a d), looking as far ahead as braking from `max_speed_mps`.
-  double speedLimit(const Vec3& p, double max_speed_mps, double max_accel_mps2) const;
+  // The speed at `p` from which the vehicle can still follow the path ahead: at most
+  // sqrt(max_lateral_accel / curvature) in turns, braking at max_accel for them and for the end
+  // of the trajectory (v^2 = 2 a d), the braking for turns begun `turn_lead_s` early; looks as
+  // far ahead as braking from max_speed takes. A `velocity` (zero: unknown) adds the turn from
+  // the direction of travel onto the path (a new T_online may start at right angles to it).
+  struct SpeedLimits {
+    double max_speed_mps = 2.0;
+    double max_accel_mps2 = 2.0;
+    double max_lateral_accel_mps2 = 2.0;
+    double turn_lead_s = 0.0;
+  };
+  double speedLimit(const Vec3& p, const SpeedLimits& limits, const Vec3& velocity = Vec3::Zero()) const;
+  // Distance from `p` to the path being followed: the polyline through the last points passed
+  // (popped, or dropped by a replan) and T_online, as far as `ahead_m` along T_online. NaN
+  // before there is a path.
+  double crossTrackError(const Vec3& p, double ahead_m) const;
 
   // One estimator cycle at P_current with the latest map snapshot (may be null: no map yet).
   EstimatorUpdate update(const Vec3& p_current, const ObstacleQuery* snapshot);
@@ -103,6 +115,10 @@ class TrajectoryEstimator {
   Path3 target_;
   std::deque<Vec3> online_;
   std::deque<Vec3> rest_;
+  void passed(const Vec3& q);
+  // The last points of the path left behind, at least delta_m + 1 m of it: points are popped
+  // up to delta_m before the vehicle reaches them, so the stretch it is on starts back there.
+  std::deque<Vec3> passed_;
   std::optional<ReplanRequest> pending_;
   std::uint64_t next_id_ = 1;
 };
