@@ -138,6 +138,21 @@ TEST(Fly, AMovingObstacleCrossesThePathMotionAware) {
 
 // The speed cap (docs/reliability.md): a config asking for more flies at the cap, with a
 // warning; a sensor that cannot see far enough, or scans too slowly, refuses before take-off.
+// The campaign's scenario families (tools/families.py) are missions like any other.
+TEST(Fly, EveryScenarioFamilyMissionLoads) {
+  const std::string dir = std::string(MAVPLAN_SOURCE_DIR) + "/config/missions/families";
+  std::size_t families = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    const MissionSpec spec = loadMission(e.path().string());
+    EXPECT_TRUE(spec.executive.motion.enabled);
+    EXPECT_EQ(spec.name, e.path().stem().string());
+    ++families;
+  }
+  EXPECT_GE(families, 18u);
+}
+
 // A 10 m out-and-back with a 2 m wide U-turn in open space: the turn speed cap
 // (controller.max_lateral_accel_mps2, turn_lead_s) keeps the flown path within kHairpinBoundM of
 // T_target (docs/tracking.md states the bound); the turn taken at max_accel_mps2 with no lead,

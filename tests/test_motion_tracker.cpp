@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <functional>
+#include <iostream>
 #include <stdexcept>
 
 using namespace mavplan;
@@ -263,3 +266,77 @@ TEST(MotionTracker, RejectsBadConfig) {
   c.plan_margin_m = -0.1;
   EXPECT_THROW(c.validate(), std::invalid_argument);
 }
+
+namespace {
+// A mover's visible face (addCylinder) scanned at 10 Hz for 3 s along `truth`, then predicted
+// 1, 2 and 3 s past the last scan: the distance from the true centroid at each horizon.
+std::array<double, 3> predictionErrors(const std::function<Vec3(double)>& truth, bool turn_model) {
+  MotionConfig c = config();
+  c.turn_model = turn_model;
+  MotionTracker tracker(c);
+  std::vector<Eigen::Vector3f> face;
+  addCylinder(face, Vec3::Zero(), 0.3, 1.0, 3.0);
+  Vec3 offset = Vec3::Zero();  // the face's centroid from the axis
+  for (const auto& p : face) offset += p.cast<double>() / static_cast<double>(face.size());
+  const double t_last = 3.0;
+  for (int k = 0; k <= 30; ++k) {
+    PointCloud scan;
+    scan.stamp_s = 0.1 * k;
+    addCylinder(scan.points, truth(scan.stamp_s), 0.3, 1.0, 3.0);
+    tracker.update(scan, Vec3(-8, 0, 2));
+  }
+  const auto movers = tracker.movers();
+  std::array<double, 3> errors{};
+  if (movers.size() != 1) {
+    ADD_FAILURE() << movers.size() << " movers";
+    return errors;
+  }
+  for (int h = 1; h <= 3; ++h)
+    errors[h - 1] = horizontalNorm(movers[0].centerAt(t_last + h) - (truth(t_last + h) + offset));
+  return errors;
+}
+
+// A pole circling at 1.5 m/s on a 3 m radius (0.5 rad/s), as the simulator's circling movers do.
+Vec3 circling(double t) { return Vec3(3.0 * std::sin(0.5 * t), 3.0 - 3.0 * std::cos(0.5 * t), 0.0); }
+Vec3 straight(double t) { return Vec3(1.5 * t, 0.3 * t, 0.0); }
+
+TEST(MotionPrediction, ACirclingMoverIsPredictedAlongItsArc) {
+  const auto turning = predictionErrors(circling, true);
+  const auto line = predictionErrors(circling, false);
+  std::cout << "circling mover, prediction error at 1/2/3 s: turn model " << turning[0] << " / " << turning[1]
+            << " / " << turning[2] << " m, constant velocity " << line[0] << " / " << line[1] << " / "
+            << line[2] << " m\n";
+  EXPECT_LT(turning[0], 0.15);
+  EXPECT_LT(turning[1], 0.3);
+  EXPECT_LT(turning[2], 0.6);
+  EXPECT_GT(line[1], 1.0);  // a straight line leaves the arc: what the turn model is for
+}
+
+TEST(MotionPrediction, AStraightMoverStaysOnItsLine) {
+  const auto turning = predictionErrors(straight, true);
+  std::cout << "straight mover, prediction error at 1/2/3 s: " << turning[0] << " / " << turning[1] << " / "
+            << turning[2] << " m\n";
+  for (double e : turning) EXPECT_LT(e, 0.1);
+}
+
+TEST(MotionPrediction, ATurningMoverBlocksItsArcNotItsTangent) {
+  MotionConfig c = fixedWindow();
+  c.early_slack_s = c.late_slack_s = 0.2;
+  const auto base = std::make_shared<HalfPlaneQuery>();
+  const RobotBody body = RobotBody::sphere(0.3);
+  MovingObstacle m = mover(Vec3(0, 0, 2), Vec3(1.5, 0, 0), 0.4);
+  m.yaw_rate_rps = 0.5;
+  // The vehicle 4 m from both points (arrival at 4 s, 1 m/s): the mover is then on its arc at
+  // 3 (sin 2, 1 - cos 2), not on its tangent at (6, 0).
+  const Vec3 arc(3 * std::sin(2.0), 3 - 3 * std::cos(2.0), 2), tangent(6, 0, 2);
+  const Vec3 vehicle_for_arc = arc + Vec3(0, 4, 0), vehicle_for_tangent = tangent + Vec3(0, -4, 0);
+  EXPECT_FALSE(predictMovers(base, {m}, vehicle_for_arc, 0.0, c)->isFree(arc, body));
+  EXPECT_TRUE(predictMovers(base, {m}, vehicle_for_tangent, 0.0, c)->isFree(tangent, body));
+  EXPECT_FALSE(predictMovers(base, {m}, vehicle_for_arc, 0.0, c)
+                   ->isSegmentFree(arc - Vec3(1, 0, 0), arc + Vec3(1, 0, 0), body));
+  m.yaw_rate_rps = 0.0;  // the same mover on a straight line: the other way round
+  EXPECT_TRUE(predictMovers(base, {m}, vehicle_for_arc, 0.0, c)->isFree(arc, body));
+  EXPECT_FALSE(predictMovers(base, {m}, vehicle_for_tangent, 0.0, c)->isFree(tangent, body));
+  EXPECT_NEAR((m.centerAt(2.0) - Vec3(3, 0, 2)).norm(), 0.0, 1e-12);
+}
+}  // namespace

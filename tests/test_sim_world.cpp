@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <mavplan/config.hpp>
 #include <mavplan/errors.hpp>
 #include <mavplan/sim/world.hpp>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -242,4 +245,82 @@ TEST(SimWorld, SignedDistances) {
   EXPECT_NEAR(signedDistance(cyl, Vec3(0.25, 0, 2)), -0.25, 1e-12);
 }
 
+}  // namespace
+
+namespace {
+using namespace mavplan;
+using namespace mavplan::sim;
+
+std::vector<std::string> familyWorlds() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(worldPath("families")))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Every mover's track over the first 120 s, sampled each 0.5 s: what a seed decides.
+std::vector<Vec3> tracks(const World& w) {
+  std::vector<Vec3> out;
+  for (const MovingObstacle& m : w.moving_obstacles)
+    for (double t = 0; t <= 120; t += 0.5) out.push_back(motionPosition(m.motion, t));
+  return out;
+}
+
+TEST(SimEncounters, EachFamilyIsDeterministicPerSeedAndSeedsDiffer) {
+  const auto files = familyWorlds();
+  ASSERT_GE(files.size(), 18u) << "tools/families.py writes them";
+  for (const std::string& f : files) {
+    SCOPED_TRACE(f);
+    const World a = loadWorldFile(f, 7), b = loadWorldFile(f, 7), c = loadWorldFile(f, 8);
+    ASSERT_FALSE(a.moving_obstacles.empty());
+    EXPECT_EQ(tracks(a), tracks(b));
+    EXPECT_EQ(a.static_obstacles.size(), b.static_obstacles.size());
+    EXPECT_NE(tracks(a), tracks(c));
+  }
+}
+
+TEST(SimEncounters, ACrossingMoverMeetsTheRouteWhenTheVehicleIsDue) {
+  const World w = parseWorld(ConfigNode::parse(R"(
+bounds: {min: [-5, -15, 0], max: [55, 15, 12]}
+encounters:
+  - {family: crossing, route: {from: [0, 0, 2], to: [50, 0, 2]}, vehicle_speed_mps: 2.0, start_delay_s: 5,
+     at_m: [20, 20], angle_deg: [60, 60], timing_s: [0, 0], speed_mps: [1, 1]}
+  - {family: head_on, route: {from: [0, 0, 2], to: [50, 0, 2]}, at_m: 30, lateral_m: 0, timing_s: 0, speed_mps: 2}
+  - {family: occluded, route: {from: [0, 0, 2], to: [50, 0, 2]}, at_m: 10}
+)",
+                                               "enc.yaml"),
+                             3);
+  ASSERT_EQ(w.moving_obstacles.size(), 3u);
+  // At (20, 0, 2) at 5 + 20 / 2 = 15 s, heading 60° off the route.
+  const Motion& crossing = w.moving_obstacles[0].motion;
+  EXPECT_NEAR((motionPosition(crossing, 15.0) - Vec3(20, 0, 2)).norm(), 0.0, 1e-9);
+  const Vec3 d = motionPosition(crossing, 15.1) - motionPosition(crossing, 15.0);
+  EXPECT_NEAR(std::abs(d.y()) / d.norm(), std::sin(M_PI / 3), 1e-6);
+  // Head-on: on the route at 30 m at 4 + 30 / 1.5 = 24 s, coming towards the start.
+  const Motion& head_on = w.moving_obstacles[1].motion;
+  EXPECT_NEAR((motionPosition(head_on, 24.0) - Vec3(30, 0, 2)).norm(), 0.0, 1e-9);
+  EXPECT_LT(motionPosition(head_on, 24.1).x(), 30.0);
+  // Occluded: a wide trunk 2.5 m from the meeting point on the mover's line.
+  ASSERT_EQ(w.static_obstacles.size(), 1u);
+  EXPECT_NEAR(w.static_obstacles[0].radius_m, 0.6, 1e-12);
+}
+
+TEST(SimEncounters, BadEntriesNameTheKey) {
+  EXPECT_NE(
+      parseError("bounds: {min: [0, 0, 0], max: [1, 1, 1]}\nencounters:\n  - {family: swarm, route: {from: "
+                 "[0, 0, 2], to: [5, 0, 2]}}\n")
+          .find("swarm"),
+      std::string::npos);
+  EXPECT_NE(parseError(
+                "bounds: {min: [0, 0, 0], max: [1, 1, 1]}\nencounters:\n  - {family: crossing, route: {from: "
+                "[0, 0, 2], to: [5, 0, 2]}, speed_mps: [2, 1]}\n")
+                .find("speed_mps"),
+            std::string::npos);
+  EXPECT_NE(parseError(
+                "bounds: {min: [0, 0, 0], max: [1, 1, 1]}\nencounters:\n  - {family: crossing, route: {from: "
+                "[0, 0, 2], to: [0, 0, 2]}}\n")
+                .find("1 m"),
+            std::string::npos);
+}
 }  // namespace

@@ -163,6 +163,13 @@ const SettingTable<MotionConfig>& motionSettings() {
        "centroid history used for the velocity fit"},
       {"min_track_span_s", &M::min_track_span_s, "s", 0.01, 100,
        "history needed before a velocity is trusted"},
+      {"turn_model", &M::turn_model, "", -kInf, kInf,
+       "true: movers are predicted along arcs (constant turn rate and velocity, the rate fitted over "
+       "turn_window_s); false: along straight lines"},
+      {"turn_window_s", &M::turn_window_s, "s", 0.1, 100,
+       "centroid history of the turn-rate fit (a quadratic through the centroids; needs half of it)"},
+      {"max_turn_rate_rps", &M::max_turn_rate_rps, "rad/s", 0.0, 100,
+       "fitted turn rates are clamped to this (a faster turn is more likely noise than motion)"},
       {"min_speed_mps", &M::min_speed_mps, "m/s", 0.001, 100,
        "slower tracks are static (the visible face of a trunk wobbles as the vehicle moves)"},
       {"max_speed_mps", &M::max_speed_mps, "m/s", 0.01, 1000,

@@ -87,30 +87,80 @@ std::vector<Cluster> clusterPoints(const std::vector<Eigen::Vector3f>& points, c
 }
 
 // ------------------------------------------------------------------ tracking
+Vec3 MovingObstacle::centerAt(double t_s) const {
+  const double dt = t_s - stamp_s;
+  const double turn = yaw_rate_rps * dt;
+  if (std::abs(turn) < 1e-6) return center + velocity_mps * dt;
+  // The integral of the velocity turned by yaw_rate * tau, tau from 0 to dt.
+  const double s = std::sin(turn) / yaw_rate_rps, c = (1.0 - std::cos(turn)) / yaw_rate_rps;
+  const Vec3& v = velocity_mps;
+  return center + Vec3(s * v.x() - c * v.y(), c * v.x() + s * v.y(), v.z() * dt);
+}
+
 MotionTracker::MotionTracker(MotionConfig config) : config_(std::move(config)) { config_.validate(); }
 
 void MotionTracker::fitVelocity(Track& track) const {
   track.velocity_valid = false;
-  if (track.history.size() < 3) return;
-  const double span = track.history.back().first - track.history.front().first;
+  const double t_last = track.history.back().first;
+  // The velocity window is the newest part of the history (the turn fit may keep more).
+  auto first = track.history.begin();
+  while (track.history.end() - first > 2 && t_last - first->first > config_.velocity_window_s) ++first;
+  const auto n = track.history.end() - first;
+  if (n < 3) return;
+  const double span = t_last - first->first;
   if (span < config_.min_track_span_s) return;
   double t_mean = 0.0;
   Vec3 c_mean = Vec3::Zero();
-  for (const auto& [t, c] : track.history) {
-    t_mean += t;
-    c_mean += horizontal(c.centroid);
+  for (auto it = first; it != track.history.end(); ++it) {
+    t_mean += it->first;
+    c_mean += horizontal(it->second.centroid);
   }
-  t_mean /= track.history.size();
-  c_mean /= static_cast<double>(track.history.size());
+  t_mean /= static_cast<double>(n);
+  c_mean /= static_cast<double>(n);
   double stt = 0.0;
   Vec3 stc = Vec3::Zero();
-  for (const auto& [t, c] : track.history) {
-    stt += (t - t_mean) * (t - t_mean);
-    stc += (t - t_mean) * (horizontal(c.centroid) - c_mean);
+  for (auto it = first; it != track.history.end(); ++it) {
+    stt += (it->first - t_mean) * (it->first - t_mean);
+    stc += (it->first - t_mean) * (horizontal(it->second.centroid) - c_mean);
   }
   if (stt <= 0.0) return;
   track.velocity = stc / stt;  // horizontal only: the visible height of a trunk changes with range
   track.velocity_valid = true;
+  fitTurnRate(track);
+  // The slope is the velocity at the window's mean time; on an arc it has turned since.
+  const double turn = track.yaw_rate * (t_last - t_mean);
+  const Vec3 v = track.velocity;
+  track.velocity = Vec3(std::cos(turn) * v.x() - std::sin(turn) * v.y(),
+                        std::sin(turn) * v.x() + std::cos(turn) * v.y(), 0.0);
+}
+
+// Least squares c0 + c1 tau + c2 tau^2 through the horizontal centroids of the last
+// turn_window_s (tau = t - t_last): velocity c1, acceleration 2 c2 at the last stamp; the turn
+// rate is (v x a)_z / |v|^2. Needs half the window's span and five centroids.
+void MotionTracker::fitTurnRate(Track& track) const {
+  track.yaw_rate = 0.0;
+  if (!config_.turn_model) return;
+  const double t_last = track.history.back().first;
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, 2> atb = Eigen::Matrix<double, 3, 2>::Zero();
+  int n = 0;
+  double span = 0.0;
+  for (const auto& [t, c] : track.history) {
+    const double tau = t - t_last;
+    if (-tau > config_.turn_window_s) continue;
+    const Eigen::Vector3d row(1.0, tau, tau * tau);
+    ata += row * row.transpose();
+    atb += row * Eigen::RowVector2d(c.centroid.x(), c.centroid.y());
+    span = std::max(span, -tau);
+    ++n;
+  }
+  if (n < 5 || span < 0.5 * config_.turn_window_s) return;
+  const Eigen::Matrix<double, 3, 2> coef = ata.ldlt().solve(atb);
+  if (!coef.allFinite()) return;
+  const Eigen::Vector2d v = coef.row(1).transpose(), a = 2.0 * coef.row(2).transpose();
+  if (v.squaredNorm() < config_.min_speed_mps * config_.min_speed_mps) return;
+  const double rate = (v.x() * a.y() - v.y() * a.x()) / v.squaredNorm();
+  track.yaw_rate = std::clamp(rate, -config_.max_turn_rate_rps, config_.max_turn_rate_rps);
 }
 
 void MotionTracker::update(const PointCloud& scan, const Vec3& sensor) {
@@ -139,8 +189,9 @@ void MotionTracker::update(const PointCloud& scan, const Vec3& sensor) {
     track_used[p.track] = cluster_used[p.cluster] = true;
     Track& tr = tracks_[p.track];
     tr.history.emplace_back(t, clusters[p.cluster]);
-    while (tr.history.size() > 2 && t - tr.history.front().first > config_.velocity_window_s)
-      tr.history.pop_front();
+    const double keep_s =
+        std::max(config_.velocity_window_s, config_.turn_model ? config_.turn_window_s : 0.0);
+    while (tr.history.size() > 2 && t - tr.history.front().first > keep_s) tr.history.pop_front();
     fitVelocity(tr);
   }
   for (std::size_t j = 0; j < clusters.size(); ++j)
@@ -167,6 +218,7 @@ std::vector<MovingObstacle> MotionTracker::movers() const {
     m.stamp_s = tr.history.back().first;
     m.center = tr.history.back().second.centroid;
     m.velocity_mps = tr.velocity;
+    m.yaw_rate_rps = tr.yaw_rate;
     m.z_min = std::numeric_limits<double>::infinity();
     m.z_max = -m.z_min;
     for (const auto& [t, c] : tr.history) {  // the visible face changes scan to scan: take the widest

@@ -2,6 +2,7 @@
 #include <mavplan/executive/predicted_obstacles.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -97,21 +98,49 @@ class PredictedQuery final : public ObstacleQuery {
     const double t_min = distanceToSegment2d(origin_, a, b) / config_.planning_speed_mps;
     const double t_max =
         std::max(horizontalNorm(a - origin_), horizontalNorm(b - origin_)) / config_.planning_speed_mps;
-    Vec3 s0, s1;
-    return sweep(m, t_min, t_max, s0, s1) && segmentDistance2d(a, b, s0, s1) < m.radius_m + reach_m;
+    Sweep w;
+    if (!sweep(m, t_min, t_max, w)) return false;
+    for (int i = 0; i + 1 < w.n; ++i)
+      if (segmentDistance2d(a, b, w.p[i], w.p[i + 1]) < m.radius_m + reach_m) return true;
+    return false;
   }
   // extra_margin_m at distance d from the vehicle (ramped in over the first kRampM).
   static constexpr double kRampM = 1.0;
   double extraMargin(double d) const { return extra_margin_m_ * std::min(1.0, d / kRampM); }
-  // The stretch mover m sweeps while the vehicle could arrive between t_min and t_max from now.
-  bool sweep(const MovingObstacle& m, double t_min, double t_max, Vec3& s0, Vec3& s1) const {
+  // The stretch mover m sweeps while the vehicle could arrive between t_min and t_max from now:
+  // a polyline (a turning mover's arc in chords of at most kSweepTurnRad; a straight one: one).
+  static constexpr int kSweepPoints = 9;
+  static constexpr double kSweepTurnRad = 0.2;  // sagitta under 0.5 % of the radius per chord
+  struct Sweep {
+    std::array<Vec3, kSweepPoints> p;
+    int n = 0;
+  };
+  bool sweep(const MovingObstacle& m, double t_min, double t_max, Sweep& w) const {
     const double t0 = std::max(0.0, t_min - config_.early_slack_s - config_.slack_growth * t_min);
-    const double t1 =
-        std::min(config_.prediction_horizon_s, t_max + config_.late_slack_s + config_.slack_growth * t_max);
+    const double t1 = std::max(t0, std::min(config_.prediction_horizon_s,
+                                            t_max + config_.late_slack_s + config_.slack_growth * t_max));
     if (t0 > config_.prediction_horizon_s) return false;
-    s0 = m.centerAt(now_ + t0);
-    s1 = m.centerAt(now_ + std::max(t0, t1));
+    const double turn = std::abs(m.yaw_rate_rps) * (t1 - t0);
+    const int chords = std::clamp(static_cast<int>(std::ceil(turn / kSweepTurnRad)), 1, kSweepPoints - 1);
+    w.n = chords + 1;
+    for (int i = 0; i <= chords; ++i) w.p[i] = m.centerAt(now_ + t0 + (t1 - t0) * i / chords);
     return true;
+  }
+  // The point of the sweep closest to p (horizontally).
+  static Vec3 closestOnSweep(const Sweep& w, const Vec3& p) {
+    Vec3 best = w.p[0];
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int i = 0; i + 1 < w.n; ++i) {  // n >= 2
+      const Vec3& a = w.p[i];
+      const Vec3& b = w.p[i + 1];
+      const Vec3 ab = horizontal(b - a);
+      const double len2 = ab.squaredNorm();
+      const double s = len2 > 0.0 ? std::clamp(horizontal(p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      const Vec3 q = a + s * (b - a);
+      const double d = horizontalNorm(p - q);
+      if (d < best_d) best_d = d, best = q;
+    }
+    return best;
   }
   // Body surface to the nearest predicted mover surface at p (infinity: none applies).
   double moverGap(const Vec3& p, double body_r) const {
@@ -119,21 +148,18 @@ class PredictedQuery final : public ObstacleQuery {
     const double t = horizontalNorm(p - origin_) / config_.planning_speed_mps;
     for (const MovingObstacle& m : movers_) {
       if (p.z() < m.z_min - body_r || p.z() > m.z_max + body_r) continue;
-      Vec3 s0, s1;
-      if (!sweep(m, t, t, s0, s1)) continue;
-      gap = std::min(gap, distanceToSegment2d(p, s0, s1) - m.radius_m -
+      Sweep w;
+      if (!sweep(m, t, t, w)) continue;
+      gap = std::min(gap, horizontalNorm(p - closestOnSweep(w, p)) - m.radius_m -
                               extraMargin(horizontalNorm(p - origin_)) - body_r);
     }
     return gap;
   }
   std::optional<Vec3> closestMoverPoint(const MovingObstacle& m, const Vec3& p) const {
-    Vec3 s0, s1;
+    Sweep w;
     const double t = horizontalNorm(p - origin_) / config_.planning_speed_mps;
-    if (!sweep(m, t, t, s0, s1)) return std::nullopt;
-    const Vec3 ab = horizontal(s1 - s0);
-    const double len2 = ab.squaredNorm();
-    const double s = len2 > 0.0 ? std::clamp(horizontal(p - s0).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    Vec3 axis = s0 + s * (s1 - s0);
+    if (!sweep(m, t, t, w)) return std::nullopt;
+    Vec3 axis = closestOnSweep(w, p);
     axis.z() = std::clamp(p.z(), m.z_min, m.z_max);
     const Vec3 away = horizontal(p - axis);
     const double n = away.norm(), radius = m.radius_m + extraMargin(horizontalNorm(p - origin_));

@@ -4,6 +4,7 @@ find_package(Threads REQUIRED)
 
 add_library(mavplan_sim STATIC
   src/world.cpp
+  src/encounters.cpp
   src/lidar.cpp
   src/vehicle.cpp
   src/ground_truth.cpp

@@ -4,6 +4,8 @@
 #include <mavplan/limits.hpp>
 #include <mavplan/sim/world.hpp>
 
+#include "encounters.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -168,7 +170,7 @@ std::vector<Shape> generateForest(const ForestSpec& f, std::uint64_t seed) {
 
 World parseWorld(const ConfigNode& node, std::uint64_t seed) {
   if (!node.isMap()) node.fail("a world must be a map");
-  node.allowOnly({"bounds", "ground", "obstacles", "forests", "moving_obstacles"});
+  node.allowOnly({"bounds", "ground", "obstacles", "forests", "moving_obstacles", "encounters"});
   World w;
   const ConfigNode bounds = node.required("bounds");
   bounds.allowOnly({"min", "max"});
@@ -202,6 +204,11 @@ World parseWorld(const ConfigNode& node, std::uint64_t seed) {
       mo.motion = parseMotion(m.required("motion"));
       w.moving_obstacles.push_back(mo);
     }
+  }
+  if (auto encounters = node.optional("encounters")) {
+    std::uint64_t index = 0;
+    for (const ConfigNode& e : encounters->elements())  // streams apart from the forests'
+      expandEncounter(e, (seed ^ 0xE4C0u) * 0xBF58476D1CE4E5B9ULL + index++, w);
   }
   return w;
 }

@@ -39,9 +39,15 @@ struct MotionConfig {
   // below its real one, touched it).
   double fov_up_deg = 15.0;
   double fov_down_deg = -15.0;
-  double fov_edge_deg = 2.5;          // about one ring spacing plus a margin
-  double association_gate_m = 1.0;    // a cluster joins the nearest predicted track within this
-  double velocity_window_s = 0.6;     // centroid history used for the velocity fit
+  double fov_edge_deg = 2.5;        // about one ring spacing plus a margin
+  double association_gate_m = 1.0;  // a cluster joins the nearest predicted track within this
+  double velocity_window_s = 0.6;   // centroid history used for the velocity fit
+  // Turning movers (constant turn rate and velocity, CTRV): the turn rate is fitted over the
+  // last turn_window_s (a quadratic through the centroids: rate = (v x a)_z / |v|^2), clamped
+  // to max_turn_rate_rps; movers are predicted along that arc. false: straight lines.
+  bool turn_model = true;
+  double turn_window_s = 1.5;
+  double max_turn_rate_rps = 1.5;
   double min_track_span_s = 0.3;      // history needed before a velocity is trusted
   double min_speed_mps = 0.35;        // slower tracks are static (viewpoint wobble of trunks)
   double max_speed_mps = 6.0;         // faster: a wrong association, ignored
@@ -89,7 +95,9 @@ struct MovingObstacle {
   double radius_m = 0.0;  // horizontal, inflation included
   double z_min = 0.0, z_max = 0.0;
   double stamp_s = 0.0;
-  Vec3 centerAt(double t_s) const { return center + velocity_mps * (t_s - stamp_s); }
+  double yaw_rate_rps = 0.0;  // the velocity turns at this rate about +z (CTRV); 0: a straight line
+  // Where the centre is at t_s: along the arc the velocity turns through (horizontal), or the line.
+  Vec3 centerAt(double t_s) const;
 };
 
 class MotionTracker {
@@ -105,10 +113,12 @@ class MotionTracker {
   struct Track {
     int id = 0;
     std::deque<std::pair<double, Cluster>> history;  // (stamp, cluster), oldest first
-    Vec3 velocity = Vec3::Zero();
+    Vec3 velocity = Vec3::Zero();                    // at the last centroid's stamp
     bool velocity_valid = false;
+    double yaw_rate = 0.0;
   };
   void fitVelocity(Track& track) const;
+  void fitTurnRate(Track& track) const;
   MotionConfig config_;
   std::vector<Track> tracks_;
   int next_id_ = 1;
