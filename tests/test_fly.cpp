@@ -151,6 +151,15 @@ TEST(Fly, EveryScenarioFamilyMissionLoads) {
     ++families;
   }
   EXPECT_GE(families, 18u);
+  // Their twins with the paper's policy (motion off), for the campaign's comparison.
+  std::size_t twins = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/motion_off")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    EXPECT_FALSE(loadMission(e.path().string()).executive.motion.enabled);
+    ++twins;
+  }
+  EXPECT_EQ(twins, families + 2);  // and forest, long_range
 }
 
 // A 10 m out-and-back with a 2 m wide U-turn in open space: the turn speed cap

@@ -72,38 +72,61 @@ def world(name, what, encounters, extra):
     return text
 
 
-def mission(name, what):
-    base = open(os.path.join(ROOT, "config/missions/forest_moving.yaml")).read()
-    lines = base.splitlines()
-    out = [f"# Scenario family {name}: {what} (config/sim_worlds/families/{name}.yaml). Written by tools/families.py."]
-    for line in lines[1:]:
+def mission(name, what, motion=True, base_file="forest_moving.yaml", world=None):
+    """forest_moving.yaml's settings on the family's world; motion=False: the paper's policy."""
+    base = open(os.path.join(ROOT, "config/missions", base_file)).read()
+    world = world or f"../../sim_worlds/families/{name}.yaml"
+    policy = "" if motion else " With motion off: the paper's policy, every obstacle static."
+    out = [f"# Scenario family {name}: {what}.{policy} Written by tools/families.py."]
+    for line in base.splitlines()[1:]:
         if line.startswith("name:"):
-            line = f"name: {name}"
-        line = line.replace("../sim_worlds/forest_moving.yaml", f"../../sim_worlds/families/{name}.yaml")
+            line = f"name: {name}" + ("" if motion else "_motion_off")
+        line = line.replace(f"../sim_worlds/{base_file}", world)
         line = line.replace("perception: ../perception.yaml", "perception: ../../perception.yaml")
+        if line.startswith("motion:") and not motion:
+            line = "motion: {enabled: false}                # the paper: every obstacle static"
         out.append(line)
+    if not motion and not any(l.startswith("motion:") for l in out):
+        out.append("motion: {enabled: false}                # the paper: every obstacle static")
     return "\n".join(out) + "\n"
 
 
-def main():
-    for name, (what, encounters, extra) in FAMILIES.items():
-        with open(os.path.join(ROOT, f"config/sim_worlds/families/{name}.yaml"), "w") as f:
-            f.write(world(name, what, encounters, extra))
-        with open(os.path.join(ROOT, f"config/missions/families/{name}.yaml"), "w") as f:
-            f.write(mission(name, what))
-    missions = [f"families/{n}.yaml" for n in FAMILIES] + [f"{n}.yaml" for n in EXISTING]
-    with open(os.path.join(ROOT, "config/bench/campaign.yaml"), "w") as f:
-        f.write(f"""# The mover campaign (issue 15): {len(missions)} families x 50 seeds = {50 * len(missions)} flights.
+def bench(name, missions, what):
+    return f"""# {what}: {len(missions)} families x 50 seeds = {50 * len(missions)} flights.
 # Written by tools/families.py. Shard it: --shard i/N (or --slurm N), then `mavplan bench merge`.
-#   build/bin/mavplan bench config/bench/campaign.yaml --out runs/campaign --jobs 1
-name: campaign
+#   build/bin/mavplan bench config/bench/{name}.yaml --out runs/{name} --jobs 1
+name: {name}
 kind: mission
 missions:
 """ + "".join(f"  - ../missions/{m}\n" for m in missions) + """seeds: {first: 0, count: 50}
 speed: 2          # 2x real time (planner time costs 2x simulated time: pessimistic)
 timeout_s: 600
-""")
-    print(f"{len(FAMILIES)} families written, campaign of {50 * len(missions)} flights")
+"""
+
+
+def main():
+    os.makedirs(os.path.join(ROOT, "config/missions/families/motion_off"), exist_ok=True)
+    for name, (what, encounters, extra) in FAMILIES.items():
+        with open(os.path.join(ROOT, f"config/sim_worlds/families/{name}.yaml"), "w") as f:
+            f.write(world(name, what, encounters, extra))
+        with open(os.path.join(ROOT, f"config/missions/families/{name}.yaml"), "w") as f:
+            f.write(mission(name, what))
+        with open(os.path.join(ROOT, f"config/missions/families/motion_off/{name}.yaml"), "w") as f:
+            f.write(mission(name, what, motion=False, world=f"../../../sim_worlds/families/{name}.yaml").replace(
+                "../../perception.yaml", "../../../perception.yaml"))
+    for name in EXISTING:  # their motion-off twins, on their own worlds
+        what = f"the existing {name} mission"
+        with open(os.path.join(ROOT, f"config/missions/families/motion_off/{name}.yaml"), "w") as f:
+            f.write(mission(name, what, motion=False, base_file=f"{name}.yaml",
+                            world=f"../../../sim_worlds/{name}.yaml").replace("../../perception.yaml",
+                                                                                "../../../perception.yaml"))
+    missions = [f"families/{n}.yaml" for n in FAMILIES] + [f"{n}.yaml" for n in EXISTING]
+    off = [f"families/motion_off/{n}.yaml" for n in list(FAMILIES) + EXISTING]
+    with open(os.path.join(ROOT, "config/bench/campaign.yaml"), "w") as f:
+        f.write(bench("campaign", missions, "The mover campaign (issue 15)"))
+    with open(os.path.join(ROOT, "config/bench/campaign_motion_off.yaml"), "w") as f:
+        f.write(bench("campaign_motion_off", off, "The same campaign with motion off (the paper's policy)"))
+    print(f"{len(FAMILIES)} families written, campaigns of {50 * len(missions)} flights (motion on and off)")
 
 
 if __name__ == "__main__":

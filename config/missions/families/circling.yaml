@@ -1,4 +1,4 @@
-# Scenario family circling: a pole circling across the route (config/sim_worlds/families/circling.yaml). Written by tools/families.py.
+# Scenario family circling: a pole circling across the route. Written by tools/families.py.
 name: circling
 drone:
   type: mavplan::SimDrone

@@ -1,4 +1,4 @@
-# Scenario family corridor: a 3 m corridor between walls, shared with a mover coming down it (config/sim_worlds/families/corridor.yaml). Written by tools/families.py.
+# Scenario family corridor: a 3 m corridor between walls, shared with a mover coming down it. Written by tools/families.py.
 name: corridor
 drone:
   type: mavplan::SimDrone

@@ -1,4 +1,4 @@
-# Scenario family crossing_120: a mover crossing at 120° (against the vehicle) (config/sim_worlds/families/crossing_120.yaml). Written by tools/families.py.
+# Scenario family crossing_120: a mover crossing at 120° (against the vehicle). Written by tools/families.py.
 name: crossing_120
 drone:
   type: mavplan::SimDrone

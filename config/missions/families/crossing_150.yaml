@@ -1,4 +1,4 @@
-# Scenario family crossing_150: a mover crossing at 150° (nearly head-on) (config/sim_worlds/families/crossing_150.yaml). Written by tools/families.py.
+# Scenario family crossing_150: a mover crossing at 150° (nearly head-on). Written by tools/families.py.
 name: crossing_150
 drone:
   type: mavplan::SimDrone

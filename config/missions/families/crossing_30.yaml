@@ -1,4 +1,4 @@
-# Scenario family crossing_30: a mover crossing the route at 30° (nearly along it) (config/sim_worlds/families/crossing_30.yaml). Written by tools/families.py.
+# Scenario family crossing_30: a mover crossing the route at 30° (nearly along it). Written by tools/families.py.
 name: crossing_30
 drone:
   type: mavplan::SimDrone

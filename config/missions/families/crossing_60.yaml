@@ -1,4 +1,4 @@
-# Scenario family crossing_60: a mover crossing at 60° (config/sim_worlds/families/crossing_60.yaml). Written by tools/families.py.
+# Scenario family crossing_60: a mover crossing at 60°. Written by tools/families.py.
 name: crossing_60
 drone:
   type: mavplan::SimDrone

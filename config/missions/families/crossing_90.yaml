@@ -1,4 +1,4 @@
-# Scenario family crossing_90: a mover crossing at right angles (config/sim_worlds/families/crossing_90.yaml). Written by tools/families.py.
+# Scenario family crossing_90: a mover crossing at right angles. Written by tools/families.py.
 name: crossing_90
 drone:
   type: mavplan::SimDrone

@@ -1,4 +1,4 @@
-# Scenario family fast_crossing: a crossing mover at up to 2x the vehicle's speed (config/sim_worlds/families/fast_crossing.yaml). Written by tools/families.py.
+# Scenario family fast_crossing: a crossing mover at up to 2x the vehicle's speed. Written by tools/families.py.
 name: fast_crossing
 drone:
   type: mavplan::SimDrone

@@ -1,4 +1,4 @@
-# Scenario family fast_head_on: a mover coming down the route at up to 2x the vehicle's speed (config/sim_worlds/families/fast_head_on.yaml). Written by tools/families.py.
+# Scenario family fast_head_on: a mover coming down the route at up to 2x the vehicle's speed. Written by tools/families.py.
 name: fast_head_on
 drone:
   type: mavplan::SimDrone

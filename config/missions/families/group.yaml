@@ -1,4 +1,4 @@
-# Scenario family group: a group of 3-6 movers crossing together (config/sim_worlds/families/group.yaml). Written by tools/families.py.
+# Scenario family group: a group of 3-6 movers crossing together. Written by tools/families.py.
 name: group
 drone:
   type: mavplan::SimDrone

@@ -1,4 +1,4 @@
-# Scenario family head_on: a mover coming down the route (config/sim_worlds/families/head_on.yaml). Written by tools/families.py.
+# Scenario family head_on: a mover coming down the route. Written by tools/families.py.
 name: head_on
 drone:
   type: mavplan::SimDrone

@@ -1,4 +1,4 @@
-# Scenario family late_crossing: a crossing mover timed to arrive just after the vehicle (config/sim_worlds/families/late_crossing.yaml). Written by tools/families.py.
+# Scenario family late_crossing: a crossing mover timed to arrive just after the vehicle. Written by tools/families.py.
 name: late_crossing
 drone:
   type: mavplan::SimDrone

@@ -1,4 +1,4 @@
-# Scenario family mixed: a crossing mover, a circling pole and an overtaker (config/sim_worlds/families/mixed.yaml). Written by tools/families.py.
+# Scenario family mixed: a crossing mover, a circling pole and an overtaker. Written by tools/families.py.
 name: mixed
 drone:
   type: mavplan::SimDrone

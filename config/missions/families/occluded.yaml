@@ -1,4 +1,4 @@
-# Scenario family occluded: a mover stepping out from behind a wide trunk beside the route (config/sim_worlds/families/occluded.yaml). Written by tools/families.py.
+# Scenario family occluded: a mover stepping out from behind a wide trunk beside the route. Written by tools/families.py.
 name: occluded
 drone:
   type: mavplan::SimDrone

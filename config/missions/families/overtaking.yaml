@@ -1,4 +1,4 @@
-# Scenario family overtaking: a faster mover overtaking from behind (config/sim_worlds/families/overtaking.yaml). Written by tools/families.py.
+# Scenario family overtaking: a faster mover overtaking from behind. Written by tools/families.py.
 name: overtaking
 drone:
   type: mavplan::SimDrone

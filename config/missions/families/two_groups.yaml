@@ -1,4 +1,4 @@
-# Scenario family two_groups: two crossing groups from both sides (config/sim_worlds/families/two_groups.yaml). Written by tools/families.py.
+# Scenario family two_groups: two crossing groups from both sides. Written by tools/families.py.
 name: two_groups
 drone:
   type: mavplan::SimDrone

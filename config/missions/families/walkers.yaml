@@ -1,4 +1,4 @@
-# Scenario family walkers: walkers at ground level crossing among the trunks (config/sim_worlds/families/walkers.yaml). Written by tools/families.py.
+# Scenario family walkers: walkers at ground level crossing among the trunks. Written by tools/families.py.
 name: walkers
 drone:
   type: mavplan::SimDrone

@@ -1,4 +1,4 @@
-# Scenario family zigzag: a mover zig-zagging across the route towards the vehicle (config/sim_worlds/families/zigzag.yaml). Written by tools/families.py.
+# Scenario family zigzag: a mover zig-zagging across the route towards the vehicle. Written by tools/families.py.
 name: zigzag
 drone:
   type: mavplan::SimDrone
