@@ -31,6 +31,9 @@ FAMILIES = {
     "zigzag": ("a mover zig-zagging across the route towards the vehicle", [dict(family="zigzag", radius_m="[2, 3]", spacing_m="[2, 3]", speed_mps="[0.8, 1.5]")], ""),
     "walkers": ("walkers at ground level crossing among the trunks", [dict(family="crossing", angle_deg="[60, 120]", count="[2, 3]", spacing_m="[3, 6]", speed_mps="[0.8, 1.4]", z_m="0.9", shape=WALKER)], ""),
     "occluded": ("a mover stepping out from behind a wide trunk beside the route", [dict(family="occluded", angle_deg="[75, 105]", timing_s="[-0.5, 0.5]")], ""),
+    # The mover bounces inside the corridor for the whole flight (span 16 m, walls 20 m): passing
+    # needs the moment it is at the far end. Shard 1 flew this; a span beyond the walls, so the
+    # mover leaves, is the intended family (docs/campaign.md).
     "corridor": ("a 3 m corridor between walls, shared with a mover coming down it",
                  [dict(family="head_on", at_m="[25, 30]", lateral_m="[-0.4, 0.4]", speed_mps="[0.6, 1.2]", span_m="16")],
                  "obstacles:\n  - {type: box, center: [27, 1.75, 3], size: [20, 0.5, 6]}\n  - {type: box, center: [27, -1.75, 3], size: [20, 0.5, 6]}\n"),
