@@ -1,6 +1,8 @@
 // Seeded encounters (see encounters.hpp).
 #include "encounters.hpp"
 
+#include "seeded_random.hpp"
+
 #include <mavplan/errors.hpp>
 #include <mavplan/shapes.hpp>
 
@@ -15,9 +17,6 @@ namespace mavplan::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// The same mapping to doubles as the forest generator: a seed gives the same draw anywhere.
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 // A [min, max] range (or one number: both ends), drawn uniformly.
 struct Range {

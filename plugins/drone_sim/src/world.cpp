@@ -5,6 +5,7 @@
 #include <mavplan/sim/world.hpp>
 
 #include "encounters.hpp"
+#include "seeded_random.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,11 +16,6 @@ namespace mavplan::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Uniform in [0, 1): the top 53 bits of the engine (whose sequence the standard fixes), so the
-// same seed gives the same forest with any standard library.
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
 
 // [lo, hi] written as a two-number list.
 std::pair<double, double> parseRange(const ConfigNode& node, double min) {
