@@ -255,6 +255,14 @@ using mavplan::Path3;
 using mavplan::Vec3;
 using namespace mavplan::executive;
 
+// An 8 m window with a 4 m avoid zone: the speed and tracking tests' estimator.
+EstimatorConfig speedConfig() {
+  EstimatorConfig c;
+  c.replanning_distance_m = 8.0;
+  c.obs_avoid_distance_m = 4.0;
+  return c;
+}
+
 // A quarter circle of radius `r` at z = 2 from (0, 0) to (r, r), after a straight run in.
 Path3 arcWaypoints(double r) {
   Path3 w{{-10, 0, 2}};
@@ -268,11 +276,9 @@ Path3 arcWaypoints(double r) {
 TEST(TrajectoryEstimatorSpeed, TheTurnCapIsSqrtOfLateralAccelTimesRadiusWhateverThePointSpacing) {
   const double r = 3.0, a_lat = 1.0;
   for (double step : {0.05, 0.5}) {  // T_target's spacing
-    EstimatorConfig c;
+    EstimatorConfig c = speedConfig();
     c.spline_step_m = step;
     c.split_distance_m = 0.5;
-    c.replanning_distance_m = 8.0;
-    c.obs_avoid_distance_m = 4.0;
     TrajectoryEstimator est(arcWaypoints(r), c);
     const Vec3 p(r * std::sin(0.3), r - r * std::cos(0.3), 2);  // on the arc
     for (double x = -10; x < 0; x += 0.25) est.update(Vec3(x, 0, 2), nullptr);
@@ -284,9 +290,7 @@ TEST(TrajectoryEstimatorSpeed, TheTurnCapIsSqrtOfLateralAccelTimesRadiusWhatever
 }
 
 TEST(TrajectoryEstimatorSpeed, TheTurnFromTheDirectionOfTravelOntoThePathSlowsIt) {
-  EstimatorConfig c;
-  c.replanning_distance_m = 8.0;
-  c.obs_avoid_distance_m = 4.0;
+  const EstimatorConfig c = speedConfig();
   TrajectoryEstimator est({{0, 0, 2}, {20, 0, 2}}, c);
   est.update(Vec3(0, 0, 2), nullptr);
   const TrajectoryEstimator::SpeedLimits limits{2.0, 2.0, 1.0, 0.5};
@@ -297,9 +301,7 @@ TEST(TrajectoryEstimatorSpeed, TheTurnFromTheDirectionOfTravelOntoThePathSlowsIt
 }
 
 TEST(TrajectoryEstimatorSpeed, TheTurnLeadStartsTheBrakingEarlier) {
-  EstimatorConfig c;
-  c.replanning_distance_m = 8.0;
-  c.obs_avoid_distance_m = 4.0;
+  const EstimatorConfig c = speedConfig();
   TrajectoryEstimator corner({{0, 0, 2}, {10, 0, 2}, {10, 10, 2}}, c);
   for (double x = 0; x <= 7.0; x += 0.25) corner.update(Vec3(x, 0, 2), nullptr);
   const double no_lead = corner.speedLimit(Vec3(7.0, 0, 2), {3.0, 2.0, 1.0, 0.0});
@@ -309,9 +311,7 @@ TEST(TrajectoryEstimatorSpeed, TheTurnLeadStartsTheBrakingEarlier) {
 }
 
 TEST(TrajectoryEstimatorTracking, CrossTrackIsTheDistanceFromThePathBeingFollowed) {
-  EstimatorConfig c;
-  c.replanning_distance_m = 8.0;
-  c.obs_avoid_distance_m = 4.0;
+  const EstimatorConfig c = speedConfig();
   TrajectoryEstimator est({{0, 0, 2}, {20, 0, 2}}, c);
   EXPECT_TRUE(std::isnan(est.crossTrackError(Vec3(0, 0, 2), 2.0)));  // no window yet
   for (double x = 0; x <= 5.0; x += 0.25) est.update(Vec3(x, 0, 2), nullptr);
