@@ -94,6 +94,8 @@ target_link_libraries(test_estimator PRIVATE mavplan_executive)
 mavplan_test(test_command_generator test_command_generator.cpp)
 target_link_libraries(test_command_generator PRIVATE mavplan_executive)
 mavplan_test(test_motion_tracker test_motion_tracker.cpp)
+mavplan_test(test_speed_profile test_speed_profile.cpp)
+target_link_libraries(test_speed_profile PRIVATE mavplan_executive)
 target_link_libraries(test_motion_tracker PRIVATE mavplan_executive)
 # Perception cloud pipeline (issue 4).
 mavplan_test(test_cloud_pipeline test_cloud_pipeline.cpp)

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <tuple>
@@ -307,4 +308,72 @@ TEST(Fly, SigtermAndSighupMidFlightHoverAndWriteTheFlightRecord) {
     for (const char* f : {"trajectory.csv", "commands.csv", "events.csv", "flight.svg"})
       EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }
+}
+
+namespace {
+// The longest stretch the vehicle stood still (below 0.1 m/s) after take-off while still short
+// of x_before, and the executive states the commands were sent in meanwhile.
+struct Stop {
+  double duration_s = 0.0;
+  std::set<ExecState> states;
+};
+Stop longestStopBefore(const MissionResult& r, double x_before) {
+  Stop best, current;
+  double since = -1.0;
+  for (const auto& s : r.run.trajectory) {
+    const bool still =
+        s.t_s > r.run.takeoff_s + 1.0 && s.position.x() < x_before && s.velocity_mps.norm() < 0.1;
+    if (!still) {
+      since = -1.0;
+      continue;
+    }
+    if (since < 0.0) since = s.t_s, current = Stop{};
+    current.duration_s = s.t_s - since;
+    if (current.duration_s > best.duration_s) {
+      current.states.clear();
+      for (const auto& c : r.run.commands)
+        if (c.t_s >= since && c.t_s <= s.t_s) current.states.insert(c.state);
+      best = current;
+    }
+  }
+  return best;
+}
+
+MissionResult flyDoorway(const std::string& space_time) {
+  MissionSpec spec = loadMission(std::string(MAVPLAN_SOURCE_DIR) + "/config/missions/doorway.yaml");
+  spec.executive.motion.space_time = space_time;
+  MissionOptions options;
+  options.seed = 1;
+  options.speed = kSpeed ? *kSpeed : 2.0;
+  return runMission(spec, options);
+}
+}  // namespace
+
+// Issue 15: a cart patrols in front of the only door of a wall (config/sim_worlds/doorway.yaml).
+// With the space-time stage the vehicle waits for it on a schedule: it stands still before the
+// door for seconds in state `following` (no hovering, no failed replan meanwhile) and then goes
+// through behind the cart. Without the stage it never waits on a schedule: it detours round the
+// cart's prediction or hovers between failed replans.
+TEST(Fly, ABlockedDoorwayIsPassedByWaitingNotHovering) {
+  const MissionResult timed = flyDoorway("first");
+  ASSERT_TRUE(timed.reached_goal) << timed.reason;
+  EXPECT_EQ(timed.collisions, 0u);
+  EXPECT_GE(timed.run.timed_replans, 1u);
+  EXPECT_GE(timed.run.waited_s, 2.0);
+  const Stop wait = longestStopBefore(timed, 9.5);  // the wall's face is at x = 9.8
+  EXPECT_GE(wait.duration_s, 2.0);
+  EXPECT_EQ(wait.states, std::set<ExecState>{ExecState::Following});
+
+  const MissionResult plain = flyDoorway("off");
+  ASSERT_TRUE(plain.reached_goal) << plain.reason;
+  EXPECT_EQ(plain.collisions, 0u);
+  EXPECT_EQ(plain.run.timed_replans, 0u);
+  EXPECT_EQ(plain.run.waited_s, 0.0);
+  const Stop held = longestStopBefore(plain, 9.5);
+  const bool waited_while_following =
+      held.duration_s >= 2.0 && held.states.count(ExecState::Following) && held.states.size() == 1;
+  EXPECT_FALSE(waited_while_following);
+  std::cout << "doorway: timed " << timed.run.waited_s << " s waited (longest stop " << wait.duration_s
+            << " s), path cost " << timed.path_cost << "; without the stage path cost " << plain.path_cost
+            << ", " << plain.replan_failures << " failed replans, longest stop " << held.duration_s << " s\n";
 }

@@ -7,6 +7,9 @@ add_library(mavplan_executive SHARED
   executive.cpp
   safety.cpp
   speed_cap.cpp
+  speed_profile.cpp
+  space_time.cpp
+  mover_mask.cpp
   state_machine.cpp
   replan_tracker.cpp
   replanner.cpp

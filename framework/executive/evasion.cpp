@@ -1,6 +1,7 @@
 // Evading a mover closing in on the vehicle (see chooseEvasion in safety.hpp).
 #include <mavplan/executive/predicted_obstacles.hpp>
 #include <mavplan/executive/safety.hpp>
+#include <mavplan/executive/speed_profile.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -10,12 +11,13 @@ namespace mavplan::executive {
 
 namespace {
 // Smallest body-to-mover gap over [0, horizon] with the vehicle moving at constant `velocity`
-// (climbing or descending with it too: a vehicle coming down onto a mover's top is a threat).
+// (climbing or descending with it too: a vehicle coming down onto a mover's top is a threat),
+// or where `schedule` puts it.
 double minGap(const Vec3& p, const Vec3& velocity, const MovingObstacle& m, double now_s, double body_r,
-              double horizon_s, double* at_s = nullptr) {
+              double horizon_s, double* at_s = nullptr, const SpeedProfile* schedule = nullptr) {
   double best = std::numeric_limits<double>::infinity();
   for (double t = 0.0; t <= horizon_s + 1e-9; t += 0.1) {
-    const Vec3 q = p + velocity * t;
+    const Vec3 q = schedule ? schedule->pointAt(schedule->arcAt(now_s + t)) : Vec3(p + velocity * t);
     if (q.z() < m.z_min - body_r || q.z() > m.z_max + body_r) continue;
     const double gap = horizontalNorm(q - m.centerAt(now_s + t)) - m.radius_m - body_r;
     if (gap < best) {
@@ -46,14 +48,15 @@ double minGapAccelerating(const Vec3& p, const Vec3& velocity, const Vec3& targe
 
 EvasionDecision chooseEvasion(const Vec3& p, const Vec3& velocity_mps,
                               const std::vector<MovingObstacle>& movers, double now_s, const RobotBody& body,
-                              const ObstacleQuery* map, const MotionConfig& config, double map_margin_m) {
+                              const ObstacleQuery* map, const MotionConfig& config, double map_margin_m,
+                              const SpeedProfile* schedule) {
   EvasionDecision d;
   const RobotBody map_body = inflated(body, map_margin_m);  // static obstacles keep the planned margin
   const double r = body.boundingRadius();
   double worst = std::numeric_limits<double>::infinity();
   for (const MovingObstacle& m : movers) {
     double at = 0.0;
-    const double gap = minGap(p, velocity_mps, m, now_s, r, config.evade_horizon_s, &at);
+    const double gap = minGap(p, velocity_mps, m, now_s, r, config.evade_horizon_s, &at, schedule);
     // Closest now and not touching: the gap only grows from here, fleeing gains nothing (it
     // made a vehicle beside a passing mover flip between evading and following for seconds).
     if (at <= 0.0 && gap > 0.0) continue;

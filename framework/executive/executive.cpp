@@ -37,9 +37,11 @@
 // `events_mutex_`. With a FlightRecordSink (setRecordSink, before run()) every thread hands its
 // samples to the sink instead of its own log; the sink locks its own state.
 #include <mavplan/executive/executive.hpp>
+#include <mavplan/executive/mover_mask.hpp>
 #include <mavplan/executive/predicted_obstacles.hpp>
 #include <mavplan/executive/replan_tracker.hpp>
 #include <mavplan/executive/safety.hpp>
+#include <mavplan/executive/space_time.hpp>
 #include <mavplan/executive/state_machine.hpp>
 #include <mavplan/flight_view.hpp>
 #include <mavplan/latest_slot.hpp>
@@ -150,6 +152,7 @@ struct Executive::Impl {
   struct Job {
     ReplanRequest request;
     ObstacleQueryPtr snapshot;
+    std::optional<SpaceTimeInput> space_time;  // movers to time a path against (motion.space_time)
   };
   LatestSlot<Job> plan_request;                                     // estimator -> planner
   LatestSlot<std::pair<std::uint64_t, ReplanOutcome>> plan_result;  // planner -> estimator
@@ -192,6 +195,12 @@ struct Executive::Impl {
   StreamingPercentiles cloud_to_map_ms;         // cloud thread
   ReplanTracker replans;                        // estimator thread
   std::size_t planner_failures = 0;             // estimator thread
+  // The schedule of the space-time plan being flown (null: none), what it has done, and the last
+  // published speed limit. Estimator thread.
+  std::shared_ptr<const SpeedProfile> timed_plan;
+  std::size_t timed_replans = 0;
+  double waited_s = 0.0;
+  double last_speed_limit_mps = 0.0;
 
   std::optional<TrajectoryEstimator> estimator;  // estimator thread (after take-off)
 
@@ -322,6 +331,27 @@ struct Executive::Impl {
   }
 
   // ---------------------------------------------------------------- planner thread
+  // One request: the planner round the movers' predictions, and the space-time stage first or
+  // after it (motion.space_time, space_time.hpp).
+  ReplanOutcome plan(const Job& job) {
+    const std::string& mode = config.motion.space_time;
+    const SpeedProfileLimits limits = speedProfileLimits(config.controller, config.motion);
+    std::string timed_first;
+    if (job.space_time && mode == "first") {
+      ReplanOutcome timed = spaceTimeReplan(replanner, *job.space_time, config.motion, limits, false);
+      if (timed.solved) return timed;
+      timed_first = timed.message;
+    }
+    ReplanOutcome outcome = replanner(job.request, job.snapshot);
+    if (outcome.solved && !timed_first.empty()) outcome.message = timed_first;  // why not timed
+    if (outcome.solved || !job.space_time) return outcome;
+    ReplanOutcome timed = spaceTimeReplan(replanner, *job.space_time, config.motion, limits, true);
+    timed.planner_time_s += outcome.planner_time_s;
+    if (timed.solved) return timed;
+    outcome.message += (timed_first.empty() ? "" : "; " + timed_first) + "; " + timed.message;
+    return outcome;
+  }
+
   void plannerLoop() {
     while (true) {
       std::optional<Job> taken = plan_request.waitTake();
@@ -330,7 +360,7 @@ struct Executive::Impl {
       ReplanOutcome outcome;
       const WallClock::time_point call_start = WallClock::now();
       try {
-        outcome = replanner(job.request, job.snapshot);
+        outcome = plan(job);
       } catch (const std::exception& e) {
         outcome = ReplanOutcome{};
         outcome.message = e.what();
@@ -397,9 +427,30 @@ struct Executive::Impl {
       t.speed_limit_mps = std::min(
           t.speed_limit_mps, brakingSpeedLimit(*p, *t.next, *mapped, config.estimator.body,
                                                config.fail_safe_distance_m, config.clearance_brake_mps2));
+    if (p && timed_plan) t.speed_limit_mps = std::min(t.speed_limit_mps, timedSpeed(*p));
     t.final_target = estimator->nextIsFinal();
     t.hold = hold || !t.next;
+    last_speed_limit_mps = t.hold ? 0.0 : t.speed_limit_mps;
     target.put(t);
+  }
+
+  // The vehicle is where its timed plan says, within kOnScheduleM along and across the path.
+  bool onSchedule(const Vec3& p, double now) const {
+    constexpr double kOnScheduleM = 0.5;
+    if (!timed_plan) return false;
+    double off = 0.0;
+    const double s = timed_plan->project(p, &off);
+    return off <= kOnScheduleM && std::abs(timed_plan->arcAt(now) - s) <= kOnScheduleM;
+  }
+
+  // The speed that keeps a timed plan's schedule: its speed now, plus a pull towards where it
+  // says the vehicle should be (a vehicle ahead of it slows down, one behind it catches up).
+  double timedSpeed(const Vec3& p) const {
+    constexpr double kScheduleGainPerS = 1.0;
+    const double now = clock->now_s();
+    const double lead = timed_plan->arcAt(now) - timed_plan->project(p);
+    return std::clamp(timed_plan->speedAt(now) + kScheduleGainPerS * lead, 0.0,
+                      config.controller.max_speed_mps);
   }
 
   // Back away from the nearest obstacle at escape speed (safety.hpp: escapeTarget).
@@ -487,7 +538,12 @@ struct Executive::Impl {
     ReplanOutcome& outcome = result->second;
     if (outcome.solved) {
       PathCheck check;
-      check.map = current.get();
+      // A timed plan may pass where a mover stands now: its points are masked (mover_mask.hpp).
+      const ObstacleQueryPtr masked =
+          outcome.profile && current
+              ? maskMovers(current, movers.latest().value_or(std::vector<MovingObstacle>{}), now)
+              : current;
+      check.map = masked.get();
       check.body = config.estimator.body;
       if (const std::string defect = pathDefect(outcome.path, check); !defect.empty()) {
         outcome.solved = false;
@@ -501,12 +557,17 @@ struct Executive::Impl {
     if (!answer.applied) est.replanFailed(result->first);
     const ReplanRecord& record = replans.answered(outcome, answer.applied, now, WallClock::now());
     if (answer.applied && viewer) unshown_projected = outcome.path;
+    if (answer.applied) {
+      timed_plan = outcome.profile;  // a spatial plan ends any schedule
+      timed_replans += outcome.profile ? 1 : 0;
+    }
     if (answer.applied)
       event("replan",
             "id " + std::to_string(record.id) + ", " + std::to_string(outcome.path.size()) + " points" +
                 (outcome.solved_by.empty() ? "" : ", by " + outcome.solved_by) + ", margin " +
                 std::to_string(outcome.margin_m) + " m" + ", call " +
-                std::to_string(1e3 * outcome.call_time_s) + " ms",
+                std::to_string(1e3 * outcome.call_time_s) + " ms" +
+                (outcome.message.empty() ? "" : "; " + outcome.message),
             record.latency_ms, record.planner_time_ms);
     else
       answer.failure = outcome.message;
@@ -516,7 +577,7 @@ struct Executive::Impl {
   // A new conflict: the request goes to the planner with the map it was found in.
   void postRequest(const EstimatorUpdate& update, const ObstacleQueryPtr& mapped,
                    const ObstacleQueryPtr& checked, std::vector<MovingObstacle> tracked, const Vec3& p,
-                   double now) {
+                   const Vec3& velocity, double now) {
     replans.posted(*update.request, WallClock::now());
     event("conflict", "obstacle " + std::to_string(update.conflict_distance_m) + " m ahead on T_online (" +
                           conflictCause(update, *mapped) + "); request " +
@@ -524,10 +585,24 @@ struct Executive::Impl {
     // The planner keeps plan_margin_m more from each mover than the check asks for: a path
     // grazing a prediction is in conflict again as soon as the mover moves on.
     ObstacleQueryPtr plan_snapshot = checked;
-    if (config.motion.enabled && mapped && !tracked.empty())
+    std::optional<SpaceTimeInput> space_time;
+    if (config.motion.enabled && mapped && !tracked.empty()) {
+      if (config.motion.space_time != "off") {
+        const Path3& target = update.request->target;
+        const Vec3 along = target.size() >= 2 ? Vec3(target[1] - target[0]) : Vec3::Zero();
+        space_time =
+            SpaceTimeInput{*update.request,
+                           maskMovers(mapped, tracked, now),
+                           tracked,
+                           now,
+                           along.norm() > 1e-9 ? std::max(0.0, velocity.dot(along.normalized())) : 0.0,
+                           config.estimator.body,
+                           config.estimator.safety_margin_m};
+      }
       plan_snapshot =
           predictMovers(mapped, std::move(tracked), p, now, config.motion, config.motion.plan_margin_m);
-    plan_request.put(Job{*update.request, plan_snapshot});
+    }
+    plan_request.put(Job{*update.request, plan_snapshot, std::move(space_time)});
   }
 
   // One cycle: gather what is known, let the state machine decide (state_machine.hpp), carry
@@ -608,7 +683,8 @@ struct Executive::Impl {
         // Escape directions keep the safety margin from mapped obstacles, like planned paths.
         in.evasion =
             chooseEvasion(odom->pose.position, odom->velocity_mps, tracked, now, config.estimator.body,
-                          snapshot.get(), config.motion, config.estimator.safety_margin_m);
+                          snapshot.get(), config.motion, config.estimator.safety_margin_m,
+                          onSchedule(odom->pose.position, now) ? timed_plan.get() : nullptr);
       }
 
       if (viewer && viewer->viewRateHz() > 0 && now >= next_view_s) {
@@ -619,6 +695,8 @@ struct Executive::Impl {
       Decision d = step(memory, in, config);
       if (d.abandon_request) est.replanFailed(replans.abandon());  // its late answer will be ignored
       apply(d, memory);
+      // A schedule holds only while it is flown: evading, hovering or escaping breaks it.
+      if (memory.state != ExecState::Following && memory.state != ExecState::Replanning) timed_plan.reset();
       switch (d.command) {
         case Command::None:
           continue;
@@ -655,13 +733,19 @@ struct Executive::Impl {
       // The estimator sees the movers predicted along their velocity (the same snapshot the
       // planner gets, each mover plan_margin_m wider); no check while a retry waits.
       const ObstacleQueryPtr mapped = snapshot;
+      if (timed_plan && (now > timed_plan->endTime() ||
+                         timed_plan->project(p) >= timed_plan->length() - config.estimator.delta_m))
+        timed_plan.reset();  // its schedule is over: the usual arrival times again
       if (config.motion.enabled && snapshot)
-        snapshot = predictMovers(snapshot, tracked, p, now, config.motion);
+        // Under a timed plan the movers' own points in the map are theirs, not static: the
+        // schedule keeps clear of the movers (mover_mask.hpp).
+        snapshot = predictMovers(timed_plan ? maskMovers(snapshot, tracked, now) : snapshot, tracked, p, now,
+                                 config.motion, 0.0, timed_plan);
       const ObstacleQuery* checked = d.may_request || est.replanPending() ? snapshot.get() : nullptr;
       const EstimatorUpdate update = est.update(p, checked);
       if (checked && !update.conflict) replans.conflictGone();
       if (update.request && !update.done && update.error.empty())
-        postRequest(update, mapped, snapshot, std::move(tracked), p, now);
+        postRequest(update, mapped, snapshot, std::move(tracked), p, odom->velocity_mps, now);
       Decision after = afterEstimator(memory, update, now, config);
       apply(after, memory);
       if (after.command == Command::Hold) {
@@ -669,6 +753,7 @@ struct Executive::Impl {
         continue;
       }
       publishTarget(after.hold, &p, mapped.get(), odom->velocity_mps);
+      if (timed_plan && last_speed_limit_mps < 0.05) waited_s += period;
       if (memory.state == ExecState::Following && !after.hold)
         timer.cross_track_m =
             static_cast<float>(est.crossTrackError(p, 2.0 * config.estimator.delta_m + 1.0));
@@ -751,6 +836,8 @@ struct Executive::Impl {
     result.clouds = clouds;
     result.cloud_to_map_ms = cloud_to_map_ms.get();
     result.planner_failures = planner_failures;
+    result.timed_replans = timed_replans;
+    result.waited_s = waited_s;
     return result;
   }
 };

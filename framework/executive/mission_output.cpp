@@ -43,6 +43,8 @@ std::string summaryJson(const MissionResult& r) {
   j["distance_m"] = jsonNumber(r.distance_m);
   j["replans"] = r.replans;
   j["replan_failures"] = r.replan_failures;
+  j["timed_replans"] = r.run.timed_replans;
+  j["waited_s"] = jsonNumber(r.run.waited_s);
   j["replan_latency_ms"] = {{"p50", jsonNumber(r.replan_latency_ms.p50)},
                             {"p99", jsonNumber(r.replan_latency_ms.p99)},
                             {"max", jsonNumber(r.replan_latency_ms.max)},

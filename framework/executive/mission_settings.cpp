@@ -201,6 +201,18 @@ const SettingTable<MotionConfig>& motionSettings() {
        "current velocity, not at once, so fleeing along a mover's own line of motion scores as badly as it "
        "ends",
        "`controller.max_accel_mps2`"},
+      {"space_time", &M::space_time, "", -kInf, kInf,
+       "space-time replanning (a speed profile along a path free of the map that keeps clear of the movers: "
+       "slow down, wait, pass behind): `first` before asking the planner whenever T_online is free of the "
+       "map (only a mover blocks it) and after a planner failure, `fallback` only after a planner failure, "
+       "`off` never (docs/space_time.md)"},
+      {"space_time_margin_m", &M::space_time_margin_m, "m", 0.0, 100,
+       "kept between the body and every predicted mover by a timed plan (above evade_distance_m, so a "
+       "vehicle waiting where the plan says is not chased off by the evasion check)"},
+      {"space_time_step_s", &M::space_time_step_s, "s", 0.02, 2,
+       "time step of the profile search (rounded so max speed is a whole number of acceleration steps)"},
+      {"space_time_max_s", &M::space_time_max_s, "s", 0.5, 120,
+       "span of the profile search: the longest timed plan, waits included"},
   };
   return table;
 }
@@ -245,6 +257,9 @@ void MotionConfig::validate() const {
     throw std::invalid_argument("motion: min_track_span_s must not exceed velocity_window_s");
   if (min_speed_mps >= max_speed_mps)
     throw std::invalid_argument("motion: min_speed_mps must be below max_speed_mps");
+  if (space_time != "off" && space_time != "fallback" && space_time != "first")
+    throw std::invalid_argument("motion: space_time must be off, fallback or first, not '" + space_time +
+                                "'");
 }
 
 void ExecutiveConfig::validate() const {

@@ -1,5 +1,6 @@
 // Movers' predicted occupancy wrapped around a map snapshot (see predicted_obstacles.hpp).
 #include <mavplan/executive/predicted_obstacles.hpp>
+#include <mavplan/executive/speed_profile.hpp>
 
 #include <algorithm>
 #include <array>
@@ -31,18 +32,33 @@ double segmentDistance2d(const Vec3& a0, const Vec3& a1, const Vec3& b0, const V
                    distanceToSegment2d(b0, a0, a1), distanceToSegment2d(b1, a0, a1)});
 }
 
+double sweepDistance2d(const MovingObstacle& m, double now_s, double t0_s, double t1_s, const Vec3& p) {
+  constexpr double kTurnRad = 0.2;  // as PredictedQuery's chords
+  const int chords =
+      std::clamp(static_cast<int>(std::ceil(std::abs(m.yaw_rate_rps) * (t1_s - t0_s) / kTurnRad)), 1, 64);
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 a = m.centerAt(now_s + t0_s);
+  for (int i = 1; i <= chords; ++i) {
+    const Vec3 b = m.centerAt(now_s + t0_s + (t1_s - t0_s) * i / chords);
+    best = std::min(best, distanceToSegment2d(p, a, b));
+    a = b;
+  }
+  return best;
+}
+
 // ------------------------------------------------------------------ prediction
 namespace {
 class PredictedQuery final : public ObstacleQuery {
  public:
   PredictedQuery(ObstacleQueryPtr base, std::vector<MovingObstacle> movers, const Vec3& origin, double now_s,
-                 const MotionConfig& c, double extra_margin_m)
+                 const MotionConfig& c, double extra_margin_m, std::shared_ptr<const SpeedProfile> timed)
       : base_(std::move(base)),
         movers_(std::move(movers)),
         origin_(origin),
         now_(now_s),
         config_(c),
-        extra_margin_m_(extra_margin_m) {}
+        extra_margin_m_(extra_margin_m),
+        timed_(std::move(timed)) {}
 
   bool isFree(const Vec3& p, const RobotBody& body) const override {
     return base_->isFree(p, body) && moverGap(p, body.boundingRadius()) > 0.0;
@@ -95,9 +111,16 @@ class PredictedQuery final : public ObstacleQuery {
   // The piece a-b comes (horizontally) within m's radius + reach_m of where m is while the
   // vehicle could be on the piece.
   bool pieceHits(const MovingObstacle& m, const Vec3& a, const Vec3& b, double reach_m) const {
-    const double t_min = distanceToSegment2d(origin_, a, b) / config_.planning_speed_mps;
-    const double t_max =
-        std::max(horizontalNorm(a - origin_), horizontalNorm(b - origin_)) / config_.planning_speed_mps;
+    double t_min = 0.0, t_max = 0.0;
+    if (timed_) {
+      const auto [a_min, a_max] = timedWindow(a);
+      const auto [b_min, b_max] = timedWindow(b);
+      t_min = std::min(a_min, b_min);
+      t_max = std::max(a_max, b_max);
+    } else {
+      t_min = distanceToSegment2d(origin_, a, b) / config_.planning_speed_mps;
+      t_max = std::max(horizontalNorm(a - origin_), horizontalNorm(b - origin_)) / config_.planning_speed_mps;
+    }
     Sweep w;
     if (!sweep(m, t_min, t_max, w)) return false;
     for (int i = 0; i + 1 < w.n; ++i)
@@ -116,6 +139,7 @@ class PredictedQuery final : public ObstacleQuery {
     int n = 0;
   };
   bool sweep(const MovingObstacle& m, double t_min, double t_max, Sweep& w) const {
+    if (!std::isfinite(t_min)) return false;  // a point a timed plan never reaches
     const double t0 = std::max(0.0, t_min - config_.early_slack_s - config_.slack_growth * t_min);
     const double t1 = std::max(t0, std::min(config_.prediction_horizon_s,
                                             t_max + config_.late_slack_s + config_.slack_growth * t_max));
@@ -145,11 +169,11 @@ class PredictedQuery final : public ObstacleQuery {
   // Body surface to the nearest predicted mover surface at p (infinity: none applies).
   double moverGap(const Vec3& p, double body_r) const {
     double gap = std::numeric_limits<double>::infinity();
-    const double t = horizontalNorm(p - origin_) / config_.planning_speed_mps;
+    const auto [t_min, t_max] = pointWindow(p);
     for (const MovingObstacle& m : movers_) {
       if (p.z() < m.z_min - body_r || p.z() > m.z_max + body_r) continue;
       Sweep w;
-      if (!sweep(m, t, t, w)) continue;
+      if (!sweep(m, t_min, t_max, w)) continue;
       gap = std::min(gap, horizontalNorm(p - closestOnSweep(w, p)) - m.radius_m -
                               extraMargin(horizontalNorm(p - origin_)) - body_r);
     }
@@ -157,13 +181,39 @@ class PredictedQuery final : public ObstacleQuery {
   }
   std::optional<Vec3> closestMoverPoint(const MovingObstacle& m, const Vec3& p) const {
     Sweep w;
-    const double t = horizontalNorm(p - origin_) / config_.planning_speed_mps;
-    if (!sweep(m, t, t, w)) return std::nullopt;
+    const auto [t_min, t_max] = pointWindow(p);
+    if (!sweep(m, t_min, t_max, w)) return std::nullopt;
     Vec3 axis = closestOnSweep(w, p);
     axis.z() = std::clamp(p.z(), m.z_min, m.z_max);
     const Vec3 away = horizontal(p - axis);
     const double n = away.norm(), radius = m.radius_m + extraMargin(horizontalNorm(p - origin_));
     return n > radius ? Vec3(axis + away * (radius / n)) : p;  // inside: the point itself
+  }
+  // When the vehicle is at p, in seconds from now: distance / planning speed, or under a timed
+  // plan the schedule's times at the path point nearest p (timedWindow).
+  std::pair<double, double> pointWindow(const Vec3& p) const {
+    if (timed_) return timedWindow(p);
+    const double t = horizontalNorm(p - origin_) / config_.planning_speed_mps;
+    return {t, t};
+  }
+  // Within kOnPathM of the timed path: from the schedule's first to its last time at that arc
+  // length (+inf for a point it never reaches). Further off, beyond the end of a schedule that
+  // reaches it: from its end at the planning speed; off a schedule that waits: not reached.
+  static constexpr double kOnPathM = 0.3;
+  std::pair<double, double> timedWindow(const Vec3& p) const {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    double off = 0.0;
+    const double s = timed_->project(p, &off);
+    if (off <= kOnPathM) {
+      const double enter = timed_->enterTime(s);
+      if (enter == kInf) return {kInf, kInf};
+      const double lo = std::max(0.0, enter - now_);
+      return {lo, std::max(lo, timed_->leaveTime(s) - now_)};
+    }
+    if (!timed_->reachesEnd()) return {kInf, kInf};
+    const double t = std::max(0.0, timed_->endTime() - now_) +
+                     horizontalNorm(p - timed_->path().back()) / config_.planning_speed_mps;
+    return {t, t};
   }
   ObstacleQueryPtr base_;
   std::vector<MovingObstacle> movers_;
@@ -171,14 +221,16 @@ class PredictedQuery final : public ObstacleQuery {
   double now_;
   MotionConfig config_;
   double extra_margin_m_;
+  std::shared_ptr<const SpeedProfile> timed_;
 };
 }  // namespace
 
 ObstacleQueryPtr predictMovers(ObstacleQueryPtr base, std::vector<MovingObstacle> movers, const Vec3& origin,
-                               double now_s, const MotionConfig& config, double extra_margin_m) {
+                               double now_s, const MotionConfig& config, double extra_margin_m,
+                               std::shared_ptr<const SpeedProfile> timed) {
   if (!base || movers.empty()) return base;
   return std::make_shared<PredictedQuery>(std::move(base), std::move(movers), origin, now_s, config,
-                                          extra_margin_m);
+                                          extra_margin_m, std::move(timed));
 }
 
 // ------------------------------------------------------------------ evasion

@@ -82,6 +82,8 @@ struct ExecutiveConfig {
   void validate() const;  // std::invalid_argument naming the bad field
 };
 
+class SpeedProfile;  // speed_profile.hpp
+
 // A replan: the request plus the map snapshot it was found in -> the smoothed T_projected.
 struct ReplanOutcome {
   bool solved = false;
@@ -91,6 +93,8 @@ struct ReplanOutcome {
   std::string solved_by;        // the planner id that found `path`
   double margin_m = 0.0;        // the safety margin the path was planned with (less near a tight start)
   std::string message;
+  // A space-time plan: `path` flown on this schedule (null: at the usual speed).
+  std::shared_ptr<const SpeedProfile> profile;
 };
 using Replanner = std::function<ReplanOutcome(const ReplanRequest&, const ObstacleQueryPtr& snapshot)>;
 
@@ -173,7 +177,9 @@ struct ExecutiveResult {
   double takeoff_s = 0.0, end_s = 0.0;  // clock
   std::size_t clouds = 0;
   std::size_t planner_failures = 0;
-  Percentiles cloud_to_map_ms;  // a scan's stamp to its points in the map (wall), every scan
+  std::size_t timed_replans = 0;  // applied space-time plans (speed_profile.hpp)
+  double waited_s = 0.0;          // clock time standing still on their schedules
+  Percentiles cloud_to_map_ms;    // a scan's stamp to its points in the map (wall), every scan
 };
 
 struct Progress {

@@ -74,7 +74,20 @@ struct MotionConfig {
   // its current velocity, it is not there at once (a mover as fast as the escape catches a
   // vehicle that only starts to flee along its line of motion).
   double evade_accel_mps2 = 2.0;
-  void validate() const;  // std::invalid_argument naming the bad field
+  // Space-time replanning (speed_profile.hpp): a speed profile along a path that is free of the
+  // map keeps clear of the movers by timing (slow down, wait, pass behind). "first" (default):
+  // whenever T_online itself is free of the map (only a mover's prediction blocks it), before
+  // asking the planner, and again after a planner failure on a path planned round the map alone;
+  // "fallback": only after a planner failure; "off": never. "first" because over forest_moving
+  // seeds 1-5 it left no replan failed and every flight's replan latency p99 under 6 ms, where
+  // "off" and "fallback" each had a flight with a 1 s p99 (docs/space_time.md).
+  std::string space_time = "first";
+  // Kept between the body and every predicted mover by a timed plan: above evade_distance_m, so
+  // a vehicle waiting where the plan says is not chased off by the evasion check.
+  double space_time_margin_m = 0.6;
+  double space_time_step_s = 0.2;  // the profile search's time step
+  double space_time_max_s = 10.0;  // its span: the longest plan, waits included
+  void validate() const;           // std::invalid_argument naming the bad field
 };
 
 struct Cluster {

@@ -11,6 +11,8 @@
 
 namespace mavplan::executive {
 
+class SpeedProfile;  // speed_profile.hpp
+
 struct ExecutiveConfig;
 
 // Most severe first: fail-safe, stale odometry, an odometry jump being waited out, stale
@@ -73,9 +75,12 @@ struct EvasionDecision {
 // Vehicle at `p` with velocity `velocity_mps`; `map` (may be null) vetoes escape directions
 // blocked, for the body plus map_margin_m, from 0.4 m out (the mover's own mapped points sit
 // beside the body) to max(0.5 m, the distance the escape covers in 1 s).
+// The threat is judged along the vehicle's constant velocity or, with `schedule` (a timed plan
+// the vehicle keeps: space_time.hpp), along the positions its schedule holds: a vehicle braking
+// to wait for a mover is not chased off by a straight-line extrapolation of its approach.
 EvasionDecision chooseEvasion(const Vec3& p, const Vec3& velocity_mps,
                               const std::vector<MovingObstacle>& movers, double now_s, const RobotBody& body,
-                              const ObstacleQuery* map, const MotionConfig& config,
-                              double map_margin_m = 0.0);
+                              const ObstacleQuery* map, const MotionConfig& config, double map_margin_m = 0.0,
+                              const SpeedProfile* schedule = nullptr);
 
 }  // namespace mavplan::executive

@@ -1,0 +1,77 @@
+// The space-time stage (see space_time.hpp).
+#include <mavplan/executive/space_time.hpp>
+
+#include <chrono>
+#include <cstdio>
+
+namespace mavplan::executive {
+
+namespace {
+bool freeOfTheMap(const Path3& path, const ObstacleQuery& map, const RobotBody& plain,
+                  const RobotBody& inflated) {
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    if (!map.isSegmentFree(path[i], path[i + 1], i == 0 ? plain : inflated)) return false;
+  return path.size() >= 2;
+}
+}  // namespace
+
+SpeedProfileLimits speedProfileLimits(const ControllerConfig& controller, const MotionConfig& motion) {
+  SpeedProfileLimits limits;
+  limits.max_speed_mps = controller.max_speed_mps;
+  // Half the command's acceleration limit: the vehicle's response lags the command, and the
+  // schedule is kept by a tracking term on top (executive.cpp: timedSpeed).
+  limits.max_accel_mps2 = 0.5 * controller.max_accel_mps2;
+  limits.step_s = motion.space_time_step_s;
+  limits.margin_m = motion.space_time_margin_m;
+  limits.max_time_s = motion.space_time_max_s;
+  return limits;
+}
+
+ReplanOutcome spaceTimeReplan(const Replanner& replanner, const SpaceTimeInput& in,
+                              const MotionConfig& motion, const SpeedProfileLimits& limits,
+                              bool plan_spatially) {
+  ReplanOutcome out;
+  if (!in.mapped) {
+    out.message = "space-time: no map snapshot";
+    return out;
+  }
+  const auto started = std::chrono::steady_clock::now();
+  Path3 path;
+  std::string source = "T_online";
+  if (freeOfTheMap(in.request.target, *in.mapped, in.body, inflated(in.body, in.safety_margin_m))) {
+    path = in.request.target;
+    out.margin_m = in.safety_margin_m;
+  } else if (plan_spatially) {
+    ReplanOutcome spatial = replanner(in.request, in.mapped);
+    out.planner_time_s = spatial.planner_time_s;
+    if (!spatial.solved) {
+      out.message = "space-time: no path in the map alone (" + spatial.message + ")";
+      return out;
+    }
+    path = std::move(spatial.path);
+    out.margin_m = spatial.margin_m;
+    source = spatial.solved_by;
+  } else {
+    out.message = "space-time: T_online is blocked by the map";
+    return out;
+  }
+  std::string why;
+  auto profile = planSpeedProfile(path, in.movers, in.now_s, in.speed_mps, in.body.boundingRadius(), motion,
+                                  limits, &why);
+  out.planner_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (!profile) {
+    out.message = "space-time: " + why;
+    return out;
+  }
+  char b[160];
+  std::snprintf(b, sizeof b, "%s timed: %.1f s to %s, waits %.1f s", source.c_str(),
+                profile->endTime() - profile->startTime(), profile->reachesEnd() ? "its end" : "a safe stop",
+                profile->plannedWaitS());
+  out.solved = true;
+  out.solved_by = b;
+  out.path = profile->path();
+  out.profile = std::make_shared<const SpeedProfile>(std::move(*profile));
+  return out;
+}
+
+}  // namespace mavplan::executive
