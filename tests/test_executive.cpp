@@ -2,6 +2,7 @@
 // that knows the world. Checks the state machine and the watchdog, and that commands keep
 // flowing at command_rate_hz (on the drone's clock) while the planner is busy.
 #include "executive_fakes.hpp"
+#include "test_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -413,3 +414,16 @@ TEST(Executive, BadConfigIsRefused) {
 }
 
 }  // namespace
+
+TEST(Executive, LockStepNeedsADroneThatCanBeStepped) {
+  auto world = std::make_shared<FclWorld>();
+  auto drone = std::make_shared<FakeDrone>(kSpeed, Vec3(0, 0, 0), world);
+  auto map = std::make_shared<FakeMap>(world);
+  ExecutiveConfig c = config();
+  c.lock_step = true;
+  const std::string what = mavplan::test::messageOf<std::invalid_argument>([&] {
+    Executive(drone, map, {{0, 0, 2}, {12, 0, 2}}, c,
+              [](const ReplanRequest& r, const auto&) { return detour(r); });
+  });
+  EXPECT_CONTAINS(what, "executive.lock_step: this drone cannot be stepped");
+}

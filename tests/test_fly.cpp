@@ -377,3 +377,37 @@ TEST(Fly, ABlockedDoorwayIsPassedByWaitingNotHovering) {
             << " s), path cost " << timed.path_cost << "; without the stage path cost " << plain.path_cost
             << ", " << plain.replan_failures << " failed replans, longest stop " << held.duration_s << " s\n";
 }
+
+namespace {
+std::string fileText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+// events.csv without its wall-clock columns and details (latencies, call times): when and what.
+std::string eventTimes(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.find(',', line.find(',') + 1)) + "\n";
+  return out;
+}
+}  // namespace
+
+// Issue 15: a lock-step flight replays from its seed. Two flights of forest_moving (trunks and
+// three movers: tracking, prediction, space-time and spatial replans) with one seed, each its
+// own process: the same trajectory.csv byte for byte, the same events at the same times.
+TEST(Fly, ALockStepFlightReplaysFromItsSeedByteForByte) {
+  std::vector<std::string> out;
+  for (const char* run : {"a", "b"}) {
+    out.push_back(kDir + "/lock_step_" + run);
+    std::filesystem::remove_all(out.back());
+    const mavplan::test::CliRun r =
+        mavplan::test::runCli("fly " + mavplan::test::sourceConfig("missions/forest_moving.yaml") +
+                              " --lock-step --seed 3 --quiet --out " + out.back());
+    ASSERT_EQ(r.status, 0) << r.all();
+    EXPECT_CONTAINS(fileText(out.back() + "/summary.json"), "\"reached_goal\": true");
+  }
+  const std::string a = fileText(out[0] + "/trajectory.csv"), b = fileText(out[1] + "/trajectory.csv");
+  EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 300);  // 15 Hz over a 40 s flight
+  EXPECT_TRUE(a == b) << "trajectory.csv differs between two lock-step flights of one seed";
+  EXPECT_EQ(eventTimes(out[0] + "/events.csv"), eventTimes(out[1] + "/events.csv"));
+}

@@ -28,4 +28,7 @@ executive:
   primary_time_limit_s: 0.01            # improved RRT* solves in ~0.3 ms (p50); past 10 ms RRT-Connect takes over
 timeouts: {mission_s: 120, odometry_s: 0.5, clouds_s: 1.5, planner_s: 2.0}
 waypoints: [[0, 0, 2], [20, 0, 2]]
-motion: {enabled: true}                 # track, predict and evade movers (false: the paper, all static)
+# Waiting is preferred here: the only way on is the door, so a "way round" the cart's prediction
+# is a race along the wall that comes back (forest_moving keeps the default 2 s, where detours
+# exist: docs/space_time.md).
+motion: {enabled: true, space_time: first, space_time_max_delay_s: 30}

@@ -30,6 +30,7 @@ struct FlyOptions {
   double speed = 1.0;
   std::string planner;
   std::string map;
+  bool lock_step = false;
   bool quiet = false;
 };
 
@@ -77,6 +78,7 @@ int run(const FlyOptions& o, const CLI::App& cmd) {
   if (cmd.count("--speed")) options.speed = o.speed;
   if (!o.planner.empty()) options.planner = o.planner;
   if (!o.map.empty()) options.map_type = o.map;
+  options.lock_step = o.lock_step;
   options.interrupt = &g_interrupted;
   options.record_dir = dir;  // streamed as flown: flat memory however long the flight
   options.warn = [](const std::string& w) { std::cerr << "mavplan: warning: " << w << "\n"; };
@@ -134,6 +136,10 @@ void addFlyCommand(CLI::App& app, Action& action) {
       ->check(kPositive);
   cmd->add_option("--planner", o->planner, "planner registry id (overrides the mission's)");
   cmd->add_option("--map", o->map, "map plugin type (overrides the mission's), e.g. mavplan::RingBufferMap");
+  cmd->add_flag(
+      "--lock-step", o->lock_step,
+      "replayable flight: the simulator and the executive stepped by one thread on simulated time (the "
+      "same seed gives the same trajectory.csv; latencies are not real-time)");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->callback([o, cmd, &action] { action = [o, cmd] { return run(*o, *cmd); }; });
 }

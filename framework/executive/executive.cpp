@@ -123,6 +123,10 @@ struct Executive::Impl {
     viewer = dynamic_cast<FlightViewer*>(drone.get());
     estimator.emplace(waypoints, config.estimator);  // validates the waypoints
     clock = drone->clock();
+    if (config.lock_step && !drone->lockStepCapable())
+      throw std::invalid_argument(
+          "executive.lock_step: this drone cannot be stepped (only a simulator can: mavplan::SimDrone with "
+          "lock_step: true)");
   }
 
   // --- fixed after construction
@@ -255,39 +259,52 @@ struct Executive::Impl {
   }
 
   // ---------------------------------------------------------------- cloud thread
-  void cloudLoop() {
+  // The cloud thread's own state: the empty-scan count and the movers' tracker.
+  struct CloudWork {
     std::size_t empty_scans = 0;
     std::optional<MotionTracker> tracker;
-    if (config.motion.enabled) tracker.emplace(config.motion);
+  };
+  CloudWork cloudWork() const {
+    CloudWork work;
+    if (config.motion.enabled) work.tracker.emplace(config.motion);
+    return work;
+  }
+
+  void cloudLoop() {
+    CloudWork work = cloudWork();
     while (true) {
       std::optional<std::pair<PointCloud, Pose>> taken = cloud_in.waitTake();
       if (!taken || stop) return;
-      std::pair<PointCloud, Pose>& item = *taken;
-      // A scan without one finite point is no news: a lidar always sees something (the ground
-      // at the least), so an empty or all-NaN scan is a failing sensor, never free space. It
-      // does not count as a fresh cloud (the watchdog hovers the vehicle when they go on).
-      const auto& pts = item.first.points;
-      if (std::none_of(pts.begin(), pts.end(), [](const Eigen::Vector3f& p) { return p.allFinite(); })) {
-        if (empty_scans++ == 0) event("watchdog", "a scan without a finite point: not counted as fresh");
-        continue;
+      processCloud(*taken, work);
+    }
+  }
+
+  // One scan into the map (and the tracker).
+  void processCloud(std::pair<PointCloud, Pose>& item, CloudWork& work) {
+    // A scan without one finite point is no news: a lidar always sees something (the ground
+    // at the least), so an empty or all-NaN scan is a failing sensor, never free space. It
+    // does not count as a fresh cloud (the watchdog hovers the vehicle when they go on).
+    const auto& pts = item.first.points;
+    if (std::none_of(pts.begin(), pts.end(), [](const Eigen::Vector3f& p) { return p.allFinite(); })) {
+      if (work.empty_scans++ == 0) event("watchdog", "a scan without a finite point: not counted as fresh");
+      return;
+    }
+    try {
+      const PointCloud world = processor(item.first, item.second);
+      map->insert(world, item.second);
+      // Scan stamp -> in the map, in wall ms (the stamp is on the drone's clock).
+      cloud_to_map_ms.add(1e3 * (clock->now_s() - item.first.stamp_s) / clock->realTimeFactor());
+      if (work.tracker) {
+        // The raw scan, not the processed cloud: that one merges scans (smearing movers)
+        // and is cropped to the avoid zone (too late to see a mover coming).
+        work.tracker->update(transformToWorld(item.first, item.second), item.second.position);
+        movers.put(work.tracker->movers());
       }
-      try {
-        const PointCloud world = processor(item.first, item.second);
-        map->insert(world, item.second);
-        // Scan stamp -> in the map, in wall ms (the stamp is on the drone's clock).
-        cloud_to_map_ms.add(1e3 * (clock->now_s() - item.first.stamp_s) / clock->realTimeFactor());
-        if (tracker) {
-          // The raw scan, not the processed cloud: that one merges scans (smearing movers)
-          // and is cropped to the avoid zone (too late to see a mover coming).
-          tracker->update(transformToWorld(item.first, item.second), item.second.position);
-          movers.put(tracker->movers());
-        }
-        map_ready = true;
-        ++clouds;
-        last_cloud_s = clock->now_s();
-      } catch (const std::exception& e) {
-        event("error", std::string("cloud processing: ") + e.what());
-      }
+      map_ready = true;
+      ++clouds;
+      last_cloud_s = clock->now_s();
+    } catch (const std::exception& e) {
+      event("error", std::string("cloud processing: ") + e.what());
     }
   }
 
@@ -300,34 +317,39 @@ struct Executive::Impl {
         std::unique_lock<std::mutex> lock(timer_mutex);
         if (clock->waitUntil(timer_cv, lock, next, [&] { return stop.load(); })) return;
       }
-      const std::optional<Odometry> latest = odom_in.take();
       next += period;
       const double now = clock->now_s();
       if (next < now) next = now + period;  // fell behind (e.g. a slow machine): do not burst
-      if (!latest) continue;
-      // A jump the velocity cannot explain: distrust odometry (hover) for a while.
-      if (last_sample) {
-        const TrajectorySample& before = *last_sample;
-        if (odometryJumped(before.position, before.velocity_mps, before.t_s, latest->pose.position,
-                           latest->velocity_mps, latest->stamp_s, config.odometry_jump_m)) {
-          jump_hold_until_s = clock->now_s() + config.odometry_jump_hold_s;
-          event("watchdog", "odometry jumped " +
-                                std::to_string((latest->pose.position - before.position).norm()) + " m in " +
-                                std::to_string(latest->stamp_s - before.t_s) + " s: hovering");
-        }
-      }
-      pose.put(*latest);
-      TrajectorySample s;
-      s.t_s = latest->stamp_s;
-      s.position = latest->pose.position;
-      s.velocity_mps = latest->velocity_mps;
-      s.yaw_rad = yawOf(latest->pose);
-      last_sample = s;
-      if (sink)
-        sink->trajectory(s);
-      else
-        trajectory.push_back(s);
+      odometryTick();
     }
+  }
+
+  // The latest odometry, if any, checked for jumps and made P_current.
+  void odometryTick() {
+    const std::optional<Odometry> latest = odom_in.take();
+    if (!latest) return;
+    // A jump the velocity cannot explain: distrust odometry (hover) for a while.
+    if (last_sample) {
+      const TrajectorySample& before = *last_sample;
+      if (odometryJumped(before.position, before.velocity_mps, before.t_s, latest->pose.position,
+                         latest->velocity_mps, latest->stamp_s, config.odometry_jump_m)) {
+        jump_hold_until_s = clock->now_s() + config.odometry_jump_hold_s;
+        event("watchdog", "odometry jumped " +
+                              std::to_string((latest->pose.position - before.position).norm()) + " m in " +
+                              std::to_string(latest->stamp_s - before.t_s) + " s: hovering");
+      }
+    }
+    pose.put(*latest);
+    TrajectorySample s;
+    s.t_s = latest->stamp_s;
+    s.position = latest->pose.position;
+    s.velocity_mps = latest->velocity_mps;
+    s.yaw_rad = yawOf(latest->pose);
+    last_sample = s;
+    if (sink)
+      sink->trajectory(s);
+    else
+      trajectory.push_back(s);
   }
 
   // ---------------------------------------------------------------- planner thread
@@ -337,13 +359,30 @@ struct Executive::Impl {
     const std::string& mode = config.motion.space_time;
     const SpeedProfileLimits limits = speedProfileLimits(config.controller, config.motion);
     std::string timed_first;
+    std::optional<ReplanOutcome> waiting;  // a timed plan too slow to take before the planner is asked
     if (job.space_time && mode == "first") {
       ReplanOutcome timed = spaceTimeReplan(replanner, *job.space_time, config.motion, limits, false);
-      if (timed.solved) return timed;
-      timed_first = timed.message;
+      if (timed.solved) {
+        // How much later than at full speed it gets to the end (a plan that stops short: at the
+        // least, going on at once when it ends).
+        const SpeedProfile& p = *timed.profile;
+        const double rest_s =
+            p.reachesEnd() ? 0.0 : fastestTimeS(p.length() - p.samples().back().s_m, 0.0, limits);
+        const double delay = p.endTime() - p.startTime() + rest_s -
+                             fastestTimeS(p.length(), job.space_time->speed_mps, limits);
+        if (delay <= config.motion.space_time_max_delay_s) return timed;
+        timed_first = "space-time: the timed plan arrives " + std::to_string(delay) + " s late";
+        waiting = std::move(timed);
+      } else {
+        timed_first = timed.message;
+      }
     }
     ReplanOutcome outcome = replanner(job.request, job.snapshot);
     if (outcome.solved && !timed_first.empty()) outcome.message = timed_first;  // why not timed
+    if (!outcome.solved && waiting) {  // no way round: wait after all
+      waiting->planner_time_s += outcome.planner_time_s;
+      return std::move(*waiting);
+    }
     if (outcome.solved || !job.space_time) return outcome;
     ReplanOutcome timed = spaceTimeReplan(replanner, *job.space_time, config.motion, limits, true);
     timed.planner_time_s += outcome.planner_time_s;
@@ -356,17 +395,7 @@ struct Executive::Impl {
     while (true) {
       std::optional<Job> taken = plan_request.waitTake();
       if (!taken || stop) return;
-      Job& job = *taken;
-      ReplanOutcome outcome;
-      const WallClock::time_point call_start = WallClock::now();
-      try {
-        outcome = plan(job);
-      } catch (const std::exception& e) {
-        outcome = ReplanOutcome{};
-        outcome.message = e.what();
-      }
-      outcome.call_time_s = wallSeconds(call_start, WallClock::now());  // planning + smoothing + checks
-      plan_result.put(std::make_pair(job.request.id, std::move(outcome)));
+      planNow(*taken);
       std::lock_guard<std::mutex> lock(est_mutex);
       result_posted = true;
       est_cv.notify_all();
@@ -387,30 +416,35 @@ struct Executive::Impl {
       const double now = clock->now_s();
       next += period;
       if (next < now) next = now + period;
-      const CommandTarget t = target.latest().value_or(CommandTarget{});
-      const std::optional<Odometry> p = currentPose(now);
-      CommandInput in;
-      in.stamp_s = now;
-      in.target = t.next;
-      in.final_target = t.final_target;
-      in.speed_limit_mps = t.speed_limit_mps;
-      // Stale odometry or clouds: hover at once, whatever the estimator last said (it may be
-      // one of its own periods behind).
-      in.hold = t.hold || !p || now - p->stamp_s > config.odometry_timeout_s ||
-                (map_ready && now - last_cloud_s > config.cloud_timeout_s);
-      if (p) {
-        in.position = p->pose.position;
-        in.yaw_rad = yawOf(p->pose);
-      }
-      const VelocityCommand command = generator.compute(in, now - last);
-      last = now;
-      drone->sendVelocity(command);  // refused (false) unless Flying: nothing else to do then
-      const CommandSample sample{now, command, state.load(), in.hold};
-      if (sink)
-        sink->command(sample);
-      else
-        commands.push_back(sample);
+      commandTick(generator, now, last);
     }
+  }
+
+  // One velocity + yaw-rate command toward the estimator's target (or a hover).
+  void commandTick(CommandGenerator& generator, double now, double& last) {
+    const CommandTarget t = target.latest().value_or(CommandTarget{});
+    const std::optional<Odometry> p = currentPose(now);
+    CommandInput in;
+    in.stamp_s = now;
+    in.target = t.next;
+    in.final_target = t.final_target;
+    in.speed_limit_mps = t.speed_limit_mps;
+    // Stale odometry or clouds: hover at once, whatever the estimator last said (it may be
+    // one of its own periods behind).
+    in.hold = t.hold || !p || now - p->stamp_s > config.odometry_timeout_s ||
+              (map_ready && now - last_cloud_s > config.cloud_timeout_s);
+    if (p) {
+      in.position = p->pose.position;
+      in.yaw_rad = yawOf(p->pose);
+    }
+    const VelocityCommand command = generator.compute(in, now - last);
+    last = now;
+    drone->sendVelocity(command);  // refused (false) unless Flying: nothing else to do then
+    const CommandSample sample{now, command, state.load(), in.hold};
+    if (sink)
+      sink->command(sample);
+    else
+      commands.push_back(sample);
   }
 
   // ---------------------------------------------------------------- estimator thread
@@ -605,19 +639,26 @@ struct Executive::Impl {
     plan_request.put(Job{*update.request, plan_snapshot, std::move(space_time)});
   }
 
-  // One cycle: gather what is known, let the state machine decide (state_machine.hpp), carry
-  // out its command.
-  void estimatorLoop() {
-    TrajectoryEstimator& est = *estimator;
-    const double period = 1.0 / config.estimator_rate_hz;
-    const double start_s = clock->now_s();
-    double next = start_s;
-    double next_progress = start_s;
+  // The estimator thread's own state between cycles.
+  struct EstimatorWork {
+    double period = 0.05;
+    double start_s = 0.0;
+    double next_progress = 0.0;
     FsmMemory memory;
-    memory.state = state.load();
     std::deque<Vec3> flown;  // recent positions, 0.25 m apart, for the escape direction
     double last_clearance = std::numeric_limits<double>::infinity(), last_clearance_s = 0.0;
+  };
+  EstimatorWork estimatorWork() const {
+    EstimatorWork work;
+    work.period = 1.0 / config.estimator_rate_hz;
+    work.start_s = work.next_progress = clock->now_s();
+    work.memory.state = state.load();
+    return work;
+  }
 
+  void estimatorLoop() {
+    EstimatorWork loop = estimatorWork();
+    double next = loop.start_s;
     while (true) {
       {
         std::unique_lock<std::mutex> lock(est_mutex);
@@ -626,148 +667,159 @@ struct Executive::Impl {
         result_posted = false;
       }
       const double now = clock->now_s();
-      if (now >= next) next += period;
-      if (next < now) next = now + period;
-      // Timed to the end of the cycle (whichever `continue` ends it).
-      struct CycleTimer {
-        Impl& self;
-        double t_s;
-        WallClock::time_point start = WallClock::now();
-        float cross_track_m = std::numeric_limits<float>::quiet_NaN();
-        ~CycleTimer() {
-          const CycleSample c{t_s, static_cast<float>(1e3 * wallSeconds(start, WallClock::now())),
-                              cross_track_m};
-          if (self.sink)
-            self.sink->cycle(c);
-          else
-            self.cycles.push_back(c);
-        }
-      } timer{*this, now};
+      if (now >= next) next += loop.period;
+      if (next < now) next = now + loop.period;
+      estimatorCycle(loop, now);
+    }
+  }
 
-      CycleInputs in;
-      in.now_s = now;
-      in.mission_timed_out = now - start_s > config.mission_timeout_s;
-      const std::optional<Odometry> odom = currentPose(now);
-      ObstacleQueryPtr snapshot = map_ready ? map->snapshot() : nullptr;
-      if (memory.state != ExecState::Done && memory.state != ExecState::Failed && !in.mission_timed_out)
-        in.answer = takeAnswer(now, odom, snapshot);
-      in.request_in_flight = replans.inFlight().has_value();
-      in.has_odometry = odom.has_value();
+  // One cycle: gather what is known, let the state machine decide (state_machine.hpp), carry
+  // out its command.
+  void estimatorCycle(EstimatorWork& loop, double now) {
+    TrajectoryEstimator& est = *estimator;
+    // Timed to the end of the cycle (whichever `continue` ends it).
+    struct CycleTimer {
+      Impl& self;
+      double t_s;
+      WallClock::time_point start = WallClock::now();
+      float cross_track_m = std::numeric_limits<float>::quiet_NaN();
+      ~CycleTimer() {
+        const CycleSample c{t_s, static_cast<float>(1e3 * wallSeconds(start, WallClock::now())),
+                            cross_track_m};
+        if (self.sink)
+          self.sink->cycle(c);
+        else
+          self.cycles.push_back(c);
+      }
+    } timer{*this, now};
 
-      // The watchdog, and an obstacle closing in faster than the vehicle moves (a mover the
-      // tracker missed): the fail-safe before contact.
-      WatchdogInput w;
-      w.now_s = now;
-      w.last_odometry_s = odom ? odom->stamp_s : -1e300;
-      w.last_cloud_s = last_cloud_s;
-      w.replan_pending = in.request_in_flight;
-      w.replan_wall_age_s = replans.inFlightAgeS(WallClock::now());
-      w.jump_hold_until_s = jump_hold_until_s;
-      if (odom && snapshot) w.clearance_m = snapshot->clearance(odom->pose.position, config.estimator.body);
-      in.verdict = checkWatchdog(w, config);
-      if (in.verdict == WatchdogVerdict::Ok && odom &&
-          closingIn(last_clearance, w.clearance_m, now - last_clearance_s, odom->velocity_mps.norm(),
-                    config.evade_time_to_contact_s)) {
-        in.verdict = WatchdogVerdict::FailSafe;
-        w.clearance_m = std::min(w.clearance_m, config.fail_safe_distance_m);  // also gates the exit
-      }
-      in.clearance_m = w.clearance_m;
-      last_clearance = odom && snapshot ? snapshot->clearance(odom->pose.position, config.estimator.body)
-                                        : std::numeric_limits<double>::infinity();
-      last_clearance_s = now;
+    CycleInputs in;
+    in.now_s = now;
+    in.mission_timed_out = now - loop.start_s > config.mission_timeout_s;
+    const std::optional<Odometry> odom = currentPose(now);
+    ObstacleQueryPtr snapshot = map_ready ? map->snapshot() : nullptr;
+    if (loop.memory.state != ExecState::Done && loop.memory.state != ExecState::Failed &&
+        !in.mission_timed_out)
+      in.answer = takeAnswer(now, odom, snapshot);
+    in.request_in_flight = replans.inFlight().has_value();
+    in.has_odometry = odom.has_value();
 
-      // Movers: tracked by the cloud thread; the evasion check when it can judge.
-      std::vector<MovingObstacle> tracked;
-      if (config.motion.enabled && snapshot && odom && in.verdict != WatchdogVerdict::StaleOdometry) {
-        tracked = movers.latest().value_or(std::vector<MovingObstacle>{});
-        // Escape directions keep the safety margin from mapped obstacles, like planned paths.
-        in.evasion =
-            chooseEvasion(odom->pose.position, odom->velocity_mps, tracked, now, config.estimator.body,
-                          snapshot.get(), config.motion, config.estimator.safety_margin_m,
-                          onSchedule(odom->pose.position, now) ? timed_plan.get() : nullptr);
-      }
+    // The watchdog, and an obstacle closing in faster than the vehicle moves (a mover the
+    // tracker missed): the fail-safe before contact.
+    WatchdogInput w;
+    w.now_s = now;
+    w.last_odometry_s = odom ? odom->stamp_s : -1e300;
+    w.last_cloud_s = last_cloud_s;
+    w.replan_pending = in.request_in_flight;
+    w.replan_wall_age_s = replans.inFlightAgeS(WallClock::now());
+    w.jump_hold_until_s = jump_hold_until_s;
+    if (odom && snapshot) w.clearance_m = snapshot->clearance(odom->pose.position, config.estimator.body);
+    in.verdict = checkWatchdog(w, config);
+    if (in.verdict == WatchdogVerdict::Ok && odom &&
+        closingIn(loop.last_clearance, w.clearance_m, now - loop.last_clearance_s, odom->velocity_mps.norm(),
+                  config.evade_time_to_contact_s)) {
+      in.verdict = WatchdogVerdict::FailSafe;
+      w.clearance_m = std::min(w.clearance_m, config.fail_safe_distance_m);  // also gates the exit
+    }
+    in.clearance_m = w.clearance_m;
+    loop.last_clearance = odom && snapshot ? snapshot->clearance(odom->pose.position, config.estimator.body)
+                                           : std::numeric_limits<double>::infinity();
+    loop.last_clearance_s = now;
 
-      if (viewer && viewer->viewRateHz() > 0 && now >= next_view_s) {
-        next_view_s = now + 1.0 / viewer->viewRateHz();
-        showView(now, odom, snapshot, tracked);
-      }
+    // Movers: tracked by the cloud thread; the evasion check when it can judge.
+    std::vector<MovingObstacle> tracked;
+    if (config.motion.enabled && snapshot && odom && in.verdict != WatchdogVerdict::StaleOdometry) {
+      tracked = movers.latest().value_or(std::vector<MovingObstacle>{});
+      // Escape directions keep the safety margin from mapped obstacles, like planned paths.
+      in.evasion = chooseEvasion(odom->pose.position, odom->velocity_mps, tracked, now, config.estimator.body,
+                                 snapshot.get(), config.motion, config.estimator.safety_margin_m,
+                                 onSchedule(odom->pose.position, now) ? timed_plan.get() : nullptr);
+    }
 
-      Decision d = step(memory, in, config);
-      if (d.abandon_request) est.replanFailed(replans.abandon());  // its late answer will be ignored
-      apply(d, memory);
-      // A schedule holds only while it is flown: evading, hovering or escaping breaks it.
-      if (memory.state != ExecState::Following && memory.state != ExecState::Replanning) timed_plan.reset();
-      switch (d.command) {
-        case Command::None:
-          continue;
-        case Command::Hold:
-          publishTarget(true);
-          continue;
-        case Command::Evade:
-          publishEvasion(odom->pose.position, in.evasion->direction);
-          continue;
-        case Command::Escape:
-          publishEscape(odom->pose.position, snapshot, flown);
-          continue;
-        case Command::Land:  // the mission has failed (apply() signalled its end)
-          publishTarget(true);
-          drone->land();
-          continue;
-        case Command::Emergency:
-          publishTarget(true);
-          drone->emergencyStop();
-          continue;
-        default:
-          break;
-      }
-      const Vec3 p = odom->pose.position;
-      if (flown.empty() || (flown.back() - p).norm() > 0.25) {
-        flown.push_back(p);
-        if (flown.size() > 40) flown.pop_front();
-      }
-      if (d.command == Command::Backoff) {
-        publishEscape(p, snapshot, flown);
-        continue;
-      }
+    if (viewer && viewer->viewRateHz() > 0 && now >= next_view_s) {
+      next_view_s = now + 1.0 / viewer->viewRateHz();
+      showView(now, odom, snapshot, tracked);
+    }
 
-      // The estimator sees the movers predicted along their velocity (the same snapshot the
-      // planner gets, each mover plan_margin_m wider); no check while a retry waits.
-      const ObstacleQueryPtr mapped = snapshot;
-      if (timed_plan && (now > timed_plan->endTime() ||
-                         timed_plan->project(p) >= timed_plan->length() - config.estimator.delta_m))
-        timed_plan.reset();  // its schedule is over: the usual arrival times again
-      if (config.motion.enabled && snapshot)
-        // Under a timed plan the movers' own points in the map are theirs, not static: the
-        // schedule keeps clear of the movers (mover_mask.hpp).
-        snapshot = predictMovers(timed_plan ? maskMovers(snapshot, tracked, now) : snapshot, tracked, p, now,
-                                 config.motion, 0.0, timed_plan);
-      const ObstacleQuery* checked = d.may_request || est.replanPending() ? snapshot.get() : nullptr;
-      const EstimatorUpdate update = est.update(p, checked);
-      if (checked && !update.conflict) replans.conflictGone();
-      if (update.request && !update.done && update.error.empty())
-        postRequest(update, mapped, snapshot, std::move(tracked), p, odom->velocity_mps, now);
-      Decision after = afterEstimator(memory, update, now, config);
-      apply(after, memory);
-      if (after.command == Command::Hold) {
+    Decision d = step(loop.memory, in, config);
+    if (d.abandon_request) est.replanFailed(replans.abandon());  // its late answer will be ignored
+    apply(d, loop.memory);
+    // A schedule holds only while it is loop.flown: evading, hovering or escaping breaks it.
+    if (loop.memory.state != ExecState::Following && loop.memory.state != ExecState::Replanning)
+      timed_plan.reset();
+    switch (d.command) {
+      case Command::None:
+        return;
+      case Command::Hold:
         publishTarget(true);
-        continue;
-      }
-      publishTarget(after.hold, &p, mapped.get(), odom->velocity_mps);
-      if (timed_plan && last_speed_limit_mps < 0.05) waited_s += period;
-      if (memory.state == ExecState::Following && !after.hold)
-        timer.cross_track_m =
-            static_cast<float>(est.crossTrackError(p, 2.0 * config.estimator.delta_m + 1.0));
+        return;
+      case Command::Evade:
+        publishEvasion(odom->pose.position, in.evasion->direction);
+        return;
+      case Command::Escape:
+        publishEscape(odom->pose.position, snapshot, loop.flown);
+        return;
+      case Command::Land:  // the mission has failed (apply() signalled its end)
+        publishTarget(true);
+        drone->land();
+        return;
+      case Command::Emergency:
+        publishTarget(true);
+        drone->emergencyStop();
+        return;
+      default:
+        break;
+    }
+    const Vec3 p = odom->pose.position;
+    if (loop.flown.empty() || (loop.flown.back() - p).norm() > 0.25) {
+      loop.flown.push_back(p);
+      if (loop.flown.size() > 40) loop.flown.pop_front();
+    }
+    if (d.command == Command::Backoff) {
+      publishEscape(p, snapshot, loop.flown);
+      return;
+    }
 
-      if (progress && now >= next_progress) {
-        next_progress = now + 1.0;
-        progress(Progress{now, est.distanceToGo(p), replans.applied(), memory.state});
-      }
+    // The estimator sees the movers predicted along their velocity (the same snapshot the
+    // planner gets, each mover plan_margin_m wider); no check while a retry waits.
+    const ObstacleQueryPtr mapped = snapshot;
+    if (timed_plan && (now > timed_plan->endTime() ||
+                       timed_plan->project(p) >= timed_plan->length() - config.estimator.delta_m))
+      timed_plan.reset();  // its schedule is over: the usual arrival times again
+    if (config.motion.enabled && snapshot)
+      // Under a timed plan the movers' own points in the map are theirs, not static: the
+      // schedule keeps clear of the movers (mover_mask.hpp).
+      snapshot = predictMovers(timed_plan ? maskMovers(snapshot, tracked, now) : snapshot, tracked, p, now,
+                               config.motion, 0.0, timed_plan);
+    const ObstacleQuery* checked = d.may_request || est.replanPending() ? snapshot.get() : nullptr;
+    const EstimatorUpdate update = est.update(p, checked);
+    if (checked && !update.conflict) replans.conflictGone();
+    if (update.request && !update.done && update.error.empty())
+      postRequest(update, mapped, snapshot, std::move(tracked), p, odom->velocity_mps, now);
+    Decision after = afterEstimator(loop.memory, update, now, config);
+    apply(after, loop.memory);
+    if (after.command == Command::Hold) {
+      publishTarget(true);
+      return;
+    }
+    publishTarget(after.hold, &p, mapped.get(), odom->velocity_mps);
+    if (timed_plan && last_speed_limit_mps < 0.05) waited_s += loop.period;
+    if (loop.memory.state == ExecState::Following && !after.hold)
+      timer.cross_track_m = static_cast<float>(est.crossTrackError(p, 2.0 * config.estimator.delta_m + 1.0));
+
+    if (progress && now >= loop.next_progress) {
+      loop.next_progress = now + 1.0;
+      progress(Progress{now, est.distanceToGo(p), replans.applied(), loop.memory.state});
     }
   }
 
   ExecutiveResult run() {
     ExecutiveResult result;
     result.target = estimator->target();
+    if (config.lock_step) {
+      flyLockStep(result);
+      return collect(std::move(result));
+    }
     drone->setOdometryCallback([this](const Odometry& o) { odom_in.put(o); });
     drone->setCloudCallback(
         [this](const PointCloud& c, const Pose& p) { cloud_in.put(std::make_pair(c, p)); });
@@ -814,6 +866,104 @@ struct Executive::Impl {
     for (std::thread* t :
          {&estimator_thread, &command_thread, &planner_thread, &odometry_thread, &cloud_thread})
       if (t->joinable()) t->join();
+    return collect(std::move(result));
+  }
+
+  // ---------------------------------------------------------------- lock-step
+  // One thread, the caller's, does everything in a fixed order on the drone's simulated clock,
+  // so a seed gives the same flight byte for byte (the threads above race the clock instead):
+  //   the drone simulates up to the next executive event (drone->advanceTo) and its callbacks
+  //   run here at once: odometry becomes P_current, a scan goes into the map and the tracker;
+  //   then, at that time, the estimator cycle, then the command. A replan request is planned
+  //   right after the cycle that posted it, and its answer is taken by the next cycle: planning
+  //   costs one estimator period of simulated time, whatever it costs in wall time, and the
+  //   planners' time limits become iteration budgets (ReplannerConfig::iterations_per_s) so
+  //   their answers do not depend on the machine either.
+  bool ended() {
+    std::lock_guard<std::mutex> lock(end_mutex);
+    return stop.load() || !end_reason.empty();
+  }
+
+  void flyLockStep(ExecutiveResult& result) {
+    auto end = [&](ExecState s, const std::string& why) {
+      if (state.load() != ExecState::Done && state.load() != ExecState::Failed) finish(s, why);
+    };
+    CloudWork clouds_work = cloudWork();
+    drone->setOdometryCallback([this](const Odometry& o) {
+      odom_in.put(o);
+      odometryTick();
+    });
+    drone->setCloudCallback([this, &clouds_work](const PointCloud& c, const Pose& p) {
+      std::pair<PointCloud, Pose> item(c, p);
+      processCloud(item, clouds_work);
+    });
+    try {
+      drone->start();
+      const double first_by = clock->now_s() + config.first_odometry_timeout_s;
+      while (!pose.latest() && clock->now_s() < first_by && !stop) drone->advanceTo(clock->now_s() + 0.01);
+      if (!pose.latest()) {
+        end(ExecState::Failed, stop ? "stopped" : "no odometry from the drone");
+      } else {
+        setState(ExecState::TakingOff, "");
+        const double altitude = std::isnan(config.takeoff_altitude_m) ? estimator->target().front().z()
+                                                                      : config.takeoff_altitude_m;
+        if (!drone->arm() && drone->state() != PlatformState::Landed) {
+          end(ExecState::Failed, std::string("arm refused in state ") + toString(drone->state()));
+        } else if (!drone->takeOff(altitude)) {  // the drone steps itself through the climb
+          end(ExecState::Failed, std::string("take-off refused in state ") + toString(drone->state()));
+        } else {
+          result.takeoff_s = clock->now_s();
+          if (sink) sink->tookOff(result.takeoff_s);
+          setState(ExecState::Following, "airborne");
+          EstimatorWork loop = estimatorWork();
+          CommandGenerator generator(config.controller);
+          const double command_period = 1.0 / config.controller.command_rate_hz;
+          double next_cycle = loop.start_s, next_command = loop.start_s, last_command = loop.start_s;
+          while (!ended()) {
+            const double t = std::min(next_cycle, next_command);
+            drone->advanceTo(t);
+            if (t >= next_cycle) {
+              estimatorCycle(loop, t);
+              next_cycle += loop.period;
+              if (std::optional<Job> job = plan_request.take()) planNow(*job);
+            }
+            if (t >= next_command) {
+              commandTick(generator, t, last_command);
+              next_command += command_period;
+            }
+          }
+        }
+      }
+    } catch (const std::exception& e) {
+      end(ExecState::Failed, e.what());
+    }
+    if (state.load() != ExecState::Done && state.load() != ExecState::Failed)
+      end(ExecState::Failed, "stopped");
+    result.end_s = clock->now_s();
+    if (sink) sink->ended(result.end_s);
+    requestStop();
+    // The landing steps the drone too: nothing of this flight's is fed from here on (no other
+    // thread calls the drone's callbacks in lock-step, so they may change now).
+    drone->setCloudCallback(nullptr);
+    drone->setOdometryCallback(nullptr);
+  }
+
+  // The planner's work on one job, its answer posted for the next estimator cycle.
+  void planNow(const Job& job) {
+    ReplanOutcome outcome;
+    const WallClock::time_point call_start = WallClock::now();
+    try {
+      outcome = plan(job);
+    } catch (const std::exception& e) {
+      outcome = ReplanOutcome{};
+      outcome.message = e.what();
+    }
+    outcome.call_time_s = wallSeconds(call_start, WallClock::now());  // planning + smoothing + checks
+    plan_result.put(std::make_pair(job.request.id, std::move(outcome)));
+  }
+
+  // Hands the vehicle back and gathers the flight's logs (every thread has ended).
+  ExecutiveResult collect(ExecutiveResult result) {
     // Hover, then hand the vehicle back on the ground.
     if (drone->state() == PlatformState::Flying) {
       drone->sendVelocity(VelocityCommand{clock->now_s(), Vec3::Zero(), 0.0});

@@ -185,6 +185,17 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
     }
     out.speed = drone_params.getDouble("real_time_factor");
   }
+  // A lock-step flight (executive.lock_step, --lock-step) steps the drone: one that can say so.
+  const bool lock_step = options.lock_step || spec.executive.lock_step;
+  if (lock_step) {
+    bool steppable = false;
+    for (const ParamSpec& p : catalog.find(PluginKind::Drone, spec.drone_type).cls->params)
+      steppable = steppable || p.name == "lock_step";
+    if (!steppable)
+      throw ConfigError("lock-step flight: " + spec.drone_type +
+                        " cannot be stepped (it has no lock_step parameter; mavplan::SimDrone has)");
+    drone_params.set("lock_step", true);
+  }
   const std::string map_type = options.map_type ? *options.map_type : spec.map_type;
   out.map_type = map_type;
   ParamValues map_params = spec.map_params;
@@ -199,6 +210,9 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
   if (rc.planner_id.empty()) rc.planner_id = registry->defaultPlannerId();
   registry->planner(rc.planner_id);  // unknown id: ConfigError listing the ids
   if (!rc.fallback_planner_id.empty()) registry->planner(rc.fallback_planner_id);
+  // Lock-step: time limits as iteration budgets, so a replan's answer is the machine's no more.
+  // 20,000 per second is about what OMPL's RRT planners manage on the forest maps.
+  if (lock_step && rc.iterations_per_s <= 0.0) rc.iterations_per_s = 20000.0;
   out.planner_id = rc.planner_id;
 
   std::shared_ptr<DroneInterface> drone =
@@ -216,6 +230,7 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
 
   // No config may fly faster than the vehicle can stop inside what it has seen (speed_cap.hpp).
   ExecutiveConfig executive = spec.executive;
+  executive.lock_step = lock_step;
   const SpeedCap cap = safeSpeedCap(
       executive, drone->sensingLimits(),
       spec.perception ? spec.perception->obs_avoid_distance_m : std::numeric_limits<double>::infinity());

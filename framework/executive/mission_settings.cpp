@@ -67,6 +67,11 @@ const SettingTable<ExecutiveConfig>& executiveSettings() {
       {"estimator_rate_hz", &X::estimator_rate_hz, "Hz", 0.1, 1000, "estimator cycles per second"},
       {"takeoff_altitude_m", &X::takeoff_altitude_m, "m", 0.01, 1e4, "take-off altitude",
        "first waypoint's z"},
+      {"lock_step", &X::lock_step, "", -kInf, kInf,
+       "true: one thread steps the simulator and the executive in a fixed order on simulated time, so a seed "
+       "gives the same flight byte for byte (planning costs one estimator period, time limits become "
+       "iteration budgets); needs a drone that can be stepped (`mavplan::SimDrone`); `mavplan fly "
+       "--lock-step`"},
       {"keep_flying_while_replanning", &X::keep_flying_while_replanning, "", -kInf, kInf,
        "false: zero velocity while a replan is in flight (the paper); true: keep flying the old path while "
        "its "
@@ -213,6 +218,10 @@ const SettingTable<MotionConfig>& motionSettings() {
        "time step of the profile search (rounded so max speed is a whole number of acceleration steps)"},
       {"space_time_max_s", &M::space_time_max_s, "s", 0.5, 120,
        "span of the profile search: the longest timed plan, waits included"},
+      {"space_time_max_delay_s", &M::space_time_max_delay_s, "s", 0.0, 120,
+       "`first` takes a timed plan at once when it reaches its path's end at most this much later than at "
+       "full speed (a plan that stops short: going on when it ends); a longer wait asks the planner for a "
+       "way round first and waits only if there is none"},
   };
   return table;
 }

@@ -27,8 +27,8 @@ namespace {
 // One planner run start -> goal with `body`; the rest of the request (bounds, target) as given.
 // Runs on a thread of its own (callWithDeadline): takes everything by value.
 ReplanOutcome planOnce(std::shared_ptr<const PlannerRegistry> registry, std::string id, double time_limit_s,
-                       ReplanRequest request, Vec3 start_p, Vec3 goal_p, Aabb bounds, RobotBody body,
-                       ObstacleQueryPtr snapshot) {
+                       double iterations_per_s, ReplanRequest request, Vec3 start_p, Vec3 goal_p, Aabb bounds,
+                       RobotBody body, ObstacleQueryPtr snapshot) {
   const PlannerInstance& instance = registry->planner(id);
   PlanningContext context;
   context.obstacles = snapshot;
@@ -43,6 +43,9 @@ ReplanOutcome planOnce(std::shared_ptr<const PlannerRegistry> registry, std::str
   SolveRequest solve_request;
   solve_request.termination = instance.termination;
   solve_request.time_limit_s = time_limit_s;
+  if (iterations_per_s > 0.0)
+    solve_request.max_iterations =
+        std::max<long>(1, static_cast<long>(std::ceil(time_limit_s * iterations_per_s)));
   solve_request.smooth_approximate = false;                              // never flown: no time spent on it
   const SolveResult solved = solve(configured, context, solve_request);  // checks the raw path
   ReplanOutcome out;
@@ -69,8 +72,8 @@ ReplanOutcome planOnce(std::shared_ptr<const PlannerRegistry> registry, std::str
 
 // planOnce within its hard deadline; a late planner is quarantined and fails.
 ReplanOutcome planGuarded(const std::shared_ptr<const PlannerRegistry>& registry, const std::string& id,
-                          double time_limit_s, const ReplanRequest& request, const Vec3& start_p,
-                          const Vec3& goal_p, const Aabb& bounds, const RobotBody& body,
+                          double time_limit_s, double iterations_per_s, const ReplanRequest& request,
+                          const Vec3& start_p, const Vec3& goal_p, const Aabb& bounds, const RobotBody& body,
                           const ObstacleQueryPtr& snapshot, PlannerQuarantine* quarantine) {
   ReplanOutcome out;
   if (quarantine && quarantine->contains(id)) {
@@ -83,7 +86,8 @@ ReplanOutcome planGuarded(const std::shared_ptr<const PlannerRegistry>& registry
   try {
     done = callWithDeadline<ReplanOutcome>(
         [=] {
-          return planOnce(registry, id, time_limit_s, request, start_p, goal_p, bounds, body, snapshot);
+          return planOnce(registry, id, time_limit_s, iterations_per_s, request, start_p, goal_p, bounds,
+                          body, snapshot);
         },
         deadline_s);
   } catch (const std::exception& e) {
@@ -184,8 +188,8 @@ ReplanOutcome replanOnSnapshot(std::shared_ptr<const PlannerRegistry> registry, 
   const double primary_s = has_fallback && config.primary_time_limit_s > 0.0
                                ? std::min(config.primary_time_limit_s, config.time_limit_s)
                                : config.time_limit_s;
-  out =
-      planGuarded(registry, id, primary_s, request, start, request.goal, bounds, body, snapshot, quarantine);
+  out = planGuarded(registry, id, primary_s, config.iterations_per_s, request, start, request.goal, bounds,
+                    body, snapshot, quarantine);
   if (!out.solved && has_fallback) {
     // A different planner (by default bidirectional RRT-Connect) for the cases the primary
     // one cannot solve within its share; its time adds to the planner time.
@@ -197,8 +201,8 @@ ReplanOutcome replanOnSnapshot(std::shared_ptr<const PlannerRegistry> registry, 
         config.primary_time_limit_s > 0.0
             ? std::max({config.time_limit_s - first_s, config.time_limit_s - primary_s, 0.001})
             : config.time_limit_s;
-    out = planGuarded(registry, config.fallback_planner_id, fallback_s, request, start, request.goal, bounds,
-                      body, snapshot, quarantine);
+    out = planGuarded(registry, config.fallback_planner_id, fallback_s, config.iterations_per_s, request,
+                      start, request.goal, bounds, body, snapshot, quarantine);
     out.planner_time_s += first_s;
     if (!out.solved) out.message = first_message + "; fallback " + out.message;
   }

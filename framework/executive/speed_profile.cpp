@@ -113,6 +113,14 @@ double SpeedProfile::plannedWaitS() const {
   return wait;
 }
 
+double fastestTimeS(double length_m, double v0, const SpeedProfileLimits& l) {
+  const double a = l.max_accel_mps2, vmax = l.max_speed_mps;
+  v0 = std::clamp(v0, 0.0, vmax);
+  const double ramp_m = (vmax * vmax - v0 * v0) / (2.0 * a);
+  if (length_m >= ramp_m) return (vmax - v0) / a + (length_m - ramp_m) / vmax;
+  return (std::sqrt(v0 * v0 + 2.0 * a * length_m) - v0) / a;  // still accelerating at the end
+}
+
 // ------------------------------------------------------------------ the search
 namespace {
 class Search {
@@ -129,7 +137,8 @@ class Search {
         cells_(static_cast<int>(std::ceil(geometry.length() / limits.cell_m)) + 1),
         blocked_(static_cast<std::size_t>(cells_) * (steps + 1), kUnknown) {}
 
-  // Arc-length cell c at step k is within reach of a predicted mover.
+  // Arc-length cell c is within reach of a predicted mover at some time of step k (from k·dt to
+  // (k + 1)·dt).
   bool blocked(int cell, int k) {
     std::int8_t& b = blocked_[static_cast<std::size_t>(k) * cells_ + cell];
     if (b == kUnknown) b = compute(cell, k) ? 1 : 0;
@@ -142,12 +151,13 @@ class Search {
     // The cell's middle, with half a cell more reach: covers every point of the cell.
     const Vec3 p = geometry_.pointAt(std::min(geometry_.length(), (cell + 0.5) * limits_.cell_m));
     const double reach = body_r_ + limits_.margin_m + 0.5 * limits_.cell_m;
-    const double t = k * dt_, h = motion_.prediction_horizon_s;
-    const double grow = motion_.slack_growth * t;
-    // The conflict check's window, clipped to the horizon from both ends: a mover predicted
-    // no further than the horizon is held there (speed_profile.hpp).
-    const double t0 = std::min(h, std::max(0.0, t - motion_.early_slack_s - grow));
-    const double t1 = std::min(h, t + motion_.late_slack_s + grow);
+    const double t_a = k * dt_, t_b = (k + 1) * dt_, h = motion_.prediction_horizon_s;
+    // The conflict check's window over the whole step (it times a point from when the vehicle
+    // first reaches it to when it last is there, each with its slack), clipped to the horizon
+    // from both ends: a mover predicted no further than the horizon is held there
+    // (speed_profile.hpp).
+    const double t0 = std::min(h, std::max(0.0, t_a - motion_.early_slack_s - motion_.slack_growth * t_a));
+    const double t1 = std::min(h, t_b + motion_.late_slack_s + motion_.slack_growth * t_b);
     for (const MovingObstacle& m : movers_) {
       if (p.z() < m.z_min - reach || p.z() > m.z_max + reach) continue;
       if (sweepDistance2d(m, now_, t0, t1, p) < m.radius_m + reach) return true;
@@ -207,13 +217,12 @@ std::optional<SpeedProfile> planSpeedProfile(const Path3& path, const std::vecto
   state[0].assign(width, kUnreached);
   extent[0] = 1;
   state[0][v0] = kReached;
-  // The step from (s, v) at step k to speed next_v stays out of blocked cells (each cell it
-  // touches, at the step's end time: conservative for the cell it leaves; the window's slack
-  // covers the time within the step).
+  // The step from (s, v) at step k to speed next_v stays out of blocked cells: every cell it
+  // touches, over the whole step.
   auto stepFree = [&](int k, long s, int v, int next_v) {
     const long ns = s + v + next_v;
     for (int c = cellOf(s); c <= cellOf(std::min(ns, goal)); ++c)
-      if (search.blocked(c, k + 1)) return false;
+      if (search.blocked(c, k)) return false;
     return true;
   };
   int end_k = -1;  // the step of the earliest arrival at the goal

@@ -13,7 +13,9 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include <atomic>
 #include <chrono>
+#include <memory>
 #include <new>
 
 namespace mavplan {
@@ -41,7 +43,11 @@ std::shared_ptr<ob::ProblemDefinition> makeProblemDefinition(const ob::SpaceInfo
 
 ob::PlannerTerminationCondition makeTermination(const SolveRequest& request,
                                                 const std::shared_ptr<ob::ProblemDefinition>& pdef) {
-  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(request.time_limit_s);
+  ob::PlannerTerminationCondition ptc =
+      request.max_iterations > 0
+          ? ob::PlannerTerminationCondition([checks = std::make_shared<std::atomic<long>>(0),
+                                             limit = request.max_iterations] { return ++*checks > limit; })
+          : ob::timedPlannerTerminationCondition(request.time_limit_s);
   if (request.stop_when)
     ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition(request.stop_when));
   if (request.termination == Termination::FirstSolution)

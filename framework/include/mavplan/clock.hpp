@@ -10,6 +10,7 @@
 // planner that takes t wall seconds costs K*t simulated seconds, so results at K > 1 are
 // pessimistic, never optimistic. Latencies that measure computation (planner time, replan
 // latency) are reported in wall time by the executive.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <memory>
@@ -54,6 +55,22 @@ class ScaledClock final : public Clock {
   double factor_;
   double start_s_;
   WallTime origin_;
+};
+
+// A clock that reads what it was last set to: the simulated time of a lock-step flight
+// (Executive with lock_step, a drone that steps its simulation in advanceTo()). Nothing waits on
+// it: wallTimeAt() is "now", so a stray wait returns at once instead of hanging. Set from one
+// thread, read from any.
+class ManualClock final : public Clock {
+ public:
+  explicit ManualClock(double start_s = 0.0) : now_(start_s) {}
+  double now_s() const override { return now_.load(); }
+  WallTime wallTimeAt(double) const override { return std::chrono::steady_clock::now(); }
+  double realTimeFactor() const override { return 1.0; }
+  void set(double t_s) { now_.store(t_s); }
+
+ private:
+  std::atomic<double> now_;
 };
 
 }  // namespace mavplan

@@ -80,6 +80,13 @@ class DroneInterface {
   virtual void start() {}
   virtual void stop() {}
 
+  // Lock-step flights (ExecutiveConfig::lock_step): a backend that simulates its vehicle may
+  // run without a thread of its own, advancing its simulation (and clock()) to t_s in the
+  // caller's thread and invoking the callbacks there, so a seed replays byte for byte. Returns
+  // false when the backend cannot (every real vehicle: its time is the world's).
+  virtual bool lockStepCapable() const { return false; }
+  virtual void advanceTo(double /*t_s*/) {}
+
   // Callbacks are set before start() and invoked from the backend's threads.
   void setCloudCallback(CloudCallback callback) { cloud_callback_ = std::move(callback); }
   void setOdometryCallback(OdometryCallback callback) { odometry_callback_ = std::move(callback); }

@@ -12,8 +12,8 @@
 //
 // Everything is validated when the file is loaded (types exist, parameter names, types and
 // ranges, sampler ids), so a typo fails before any planning starts, with file:line.
-#include <mavplan/plugin_loader.hpp>
 #include <mavplan/planner_options.hpp>  // Termination, Smoothing
+#include <mavplan/plugin_loader.hpp>
 
 #include <map>
 #include <memory>

@@ -20,6 +20,9 @@ struct ConfiguredPlanner;
 struct SolveRequest {
   Termination termination = Termination::FirstSolution;
   double time_limit_s = 1.0;
+  // > 0: the solve stops after this many checks of its termination condition instead of at
+  // time_limit_s (one per planner iteration for OMPL's planners): the same answer on any machine.
+  long max_iterations = 0;
   // Also stops the solve when it returns true (polled by the planner between iterations).
   std::function<bool()> stop_when;
   // Called on the planner's own thread at each improved solution: seconds since the solve

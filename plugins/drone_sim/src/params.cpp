@@ -57,6 +57,9 @@ std::vector<ParamSpec> simDroneParamSpecs() {
       num("odometry_velocity_noise_mps", "0", "m/s",
           "Gaussian noise (std dev per axis) on published velocities", 0.0, 10.0),
       typed(ParamType::Bool, "lidar_enabled", "true", "", "simulate and publish lidar scans"),
+      typed(
+          ParamType::Bool, "lock_step", "false", "",
+          "no sim thread: the executive steps the simulation (executive.lock_step, mavplan fly --lock-step)"),
       num("lidar_rate_hz", "10", "Hz", "scans per simulated second", 0.1, 100.0),
       typed(ParamType::Int, "lidar_rings", "16", "", "number of rings (VLP-16: 16)", 1.0, 128.0),
       num("lidar_min_elevation_deg", "-15", "deg", "elevation of ring 0", -90.0, 90.0),
@@ -114,6 +117,7 @@ SimDroneConfig simDroneConfigFromParams(const ParamValues& p) {
   c.odometry_position_noise_m = p.getDouble("odometry_position_noise_m");
   c.odometry_velocity_noise_mps = p.getDouble("odometry_velocity_noise_mps");
   c.lidar_enabled = p.getBool("lidar_enabled");
+  c.lock_step = p.getBool("lock_step");
   c.lidar_rate_hz = p.getDouble("lidar_rate_hz");
   c.lidar.rings = int(p.getInt("lidar_rings"));
   c.lidar.min_elevation_deg = p.getDouble("lidar_min_elevation_deg");

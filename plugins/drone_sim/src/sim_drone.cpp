@@ -19,6 +19,10 @@
 // finished (or an emergency or stop() ends it). Events missed because the wall clock ran ahead
 // (a slow scan at a high real-time factor) are skipped, never queued: the physics catches up
 // in fixed steps, odometry and scans resume at the next slot.
+//
+// Lock-step (`lock_step: true`): no sim thread. The clock is a ManualClock; advanceTo(t), called
+// by the executive's one lock-step thread, runs every event up to t at its own time and invokes
+// the callbacks in that thread; take-off and landing step the simulation themselves.
 #include "faults.hpp"
 #include "gaussian.hpp"
 
@@ -59,7 +63,10 @@ struct SimDrone::Impl {
   std::unique_ptr<Lidar> lidar;  // sim thread only (after construction)
   // After the lidar, so the scene build (up to a second for a big forest in a sanitizer build)
   // does not pass as simulated time.
-  std::shared_ptr<ScaledClock> clock;
+  // A ScaledClock, or in lock-step (config.lock_step) `manual`: the simulated time advanceTo()
+  // has reached, with no sim thread.
+  std::shared_ptr<ManualClock> manual;
+  std::shared_ptr<Clock> clock;
   Gaussian odometry_noise;  // sim thread only
   FaultInjector faults;     // guarded by `mutex` (the sim thread and sendVelocity use it)
 
@@ -83,7 +90,8 @@ struct SimDrone::Impl {
       : config(c),
         world(std::move(w)),
         lidar(c.lidar_enabled ? std::make_unique<Lidar>(world, c.lidar, c.seed ^ 0x6C69646172ULL) : nullptr),
-        clock(std::make_shared<ScaledClock>(c.real_time_factor)),
+        manual(c.lock_step ? std::make_shared<ManualClock>() : nullptr),
+        clock(manual ? std::shared_ptr<Clock>(manual) : std::make_shared<ScaledClock>(c.real_time_factor)),
         odometry_noise(c.seed ^ 0x6F646F6D65747279ULL),
         faults(c.faults, c.seed ^ 0x6661756C74ULL),
         vehicle(c.vehicle, initialState(c)),
@@ -162,76 +170,124 @@ struct SimDrone::Impl {
     if (airborne(mode) || flying_free) monitor.update(vehicle.state().position, t, flying_free);
   }
 
-  void run() {
+  // The sim schedule (sim thread, or the lock-step caller).
+  double next_odom = 0.0, next_scan = 0.0, next_track = 0.0;
+
+  void beginSchedule() {
+    std::lock_guard<std::mutex> lock(mutex);
+    t_phys_s = clock->now_s();
+    next_odom = next_scan = next_track = t_phys_s;
+  }
+  // The next event on the schedule. Caller holds `mutex`.
+  double nextEventLocked() const {
+    return std::min(
+        {t_phys_s + 1.0 / config.physics_rate_hz, next_odom, config.lidar_enabled ? next_scan : 1e300});
+  }
+
+  // Everything due by `now`: the physics caught up in fixed steps, the tracks, messages the
+  // fault injector held back, odometry and the scan. Caller does not hold `mutex`.
+  void runDue(double now) {
     const double dt = 1.0 / config.physics_rate_hz;
     const double odom_period = 1.0 / config.odometry_rate_hz, scan_period = 1.0 / config.lidar_rate_hz;
-    double next_odom, next_scan, next_track;
+    VehicleState state;
+    double stamp;
+    std::vector<Odometry> due_odometry;
+    std::vector<std::pair<PointCloud, Pose>> due_clouds;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      t_phys_s = clock->now_s();
-      next_odom = next_scan = next_track = t_phys_s;
+      while (t_phys_s + dt <= now) stepLocked(dt);
+      if (next_track <= t_phys_s) {
+        for (std::size_t i = 0; i < world.moving_obstacles.size(); ++i)
+          tracks[i].add(motionPosition(world.moving_obstacles[i].motion, t_phys_s));
+        next_track = nextSlot(next_track, config.track_interval_s, t_phys_s);
+      }
+      state = vehicle.state();
+      stamp = t_phys_s;
+      due_odometry = faults.dueOdometry(stamp);
+      due_clouds = faults.dueClouds(stamp);
     }
+    // Messages the fault injector held back (delays), now due; with no fault, each is due at
+    // once and published in the same iteration it was made.
+    for (const Odometry& o : due_odometry) publishOdometry(o);
+    for (const auto& [cloud, sensor] : due_clouds) publishCloud(cloud, sensor);
+    const double at = stamp;
+    if (next_odom <= at) {
+      Odometry odom;
+      odom.stamp_s = stamp;
+      odom.pose = state.pose();
+      for (int i = 0; i < 3; ++i) {
+        odom.pose.position[i] += odometry_noise.next(config.odometry_position_noise_m);
+        odom.velocity_mps[i] =
+            state.velocity_mps[i] + odometry_noise.next(config.odometry_velocity_noise_mps);
+      }
+      odom.yaw_rate_rps = state.yaw_rate_rps;
+      std::vector<Odometry> now_due;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        faults.odometry(odom, stamp);
+        now_due = faults.dueOdometry(stamp);
+      }
+      for (const Odometry& o : now_due) publishOdometry(o);
+      next_odom = nextSlot(next_odom, odom_period, at);
+    }
+    if (lidar && next_scan <= at) {
+      lidar->setTime(stamp);
+      const Pose body = state.pose();
+      Pose sensor;
+      sensor.position = body.position + body.orientation * config.lidar_offset.position;
+      sensor.orientation = body.orientation * config.lidar_offset.orientation;
+      PointCloud scan = lidar->scan(sensor, stamp);
+      std::vector<std::pair<PointCloud, Pose>> now_due;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        faults.cloud(std::move(scan), sensor, stamp);
+        now_due = faults.dueClouds(stamp);
+      }
+      for (const auto& [cloud, pose] : now_due) publishCloud(cloud, pose);
+      next_scan = nextSlot(next_scan, scan_period, at);
+    }
+  }
+
+  // The sim thread: sleeps until the next event, then runs what is due by the clock.
+  void run() {
+    beginSchedule();
     while (true) {
-      VehicleState state;
-      double stamp;
-      std::vector<Odometry> due_odometry;
-      std::vector<std::pair<PointCloud, Pose>> due_clouds;
       {
         std::unique_lock<std::mutex> lock(mutex);
-        const double t_next = std::min({t_phys_s + dt, next_odom, config.lidar_enabled ? next_scan : 1e300});
-        if (clock->waitUntil(wake, lock, t_next, [this] { return stop_requested; })) break;
-        const double now = clock->now_s();
-        while (t_phys_s + dt <= now) stepLocked(dt);
-        if (next_track <= t_phys_s) {
-          for (std::size_t i = 0; i < world.moving_obstacles.size(); ++i)
-            tracks[i].add(motionPosition(world.moving_obstacles[i].motion, t_phys_s));
-          next_track = nextSlot(next_track, config.track_interval_s, t_phys_s);
-        }
-        state = vehicle.state();
-        stamp = t_phys_s;
-        due_odometry = faults.dueOdometry(stamp);
-        due_clouds = faults.dueClouds(stamp);
+        if (clock->waitUntil(wake, lock, nextEventLocked(), [this] { return stop_requested; })) break;
       }
-      // Messages the fault injector held back (delays), now due; with no fault, each is due at
-      // once and published in the same iteration it was made.
-      for (const Odometry& o : due_odometry) publishOdometry(o);
-      for (const auto& [cloud, sensor] : due_clouds) publishCloud(cloud, sensor);
-      const double now = stamp;
-      if (next_odom <= now) {
-        Odometry odom;
-        odom.stamp_s = stamp;
-        odom.pose = state.pose();
-        for (int i = 0; i < 3; ++i) {
-          odom.pose.position[i] += odometry_noise.next(config.odometry_position_noise_m);
-          odom.velocity_mps[i] =
-              state.velocity_mps[i] + odometry_noise.next(config.odometry_velocity_noise_mps);
-        }
-        odom.yaw_rate_rps = state.yaw_rate_rps;
-        std::vector<Odometry> now_due;
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          faults.odometry(odom, stamp);
-          now_due = faults.dueOdometry(stamp);
-        }
-        for (const Odometry& o : now_due) publishOdometry(o);
-        next_odom = nextSlot(next_odom, odom_period, now);
+      runDue(clock->now_s());
+    }
+  }
+
+  // Lock-step: every physics step up to t_s, with the odometry and scans due at each (they are
+  // stamped with the physics time, so a step is the only event that can make one due), in the
+  // caller's thread.
+  void advanceTo(double t_s) {
+    while (true) {
+      double t_next;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!running || stop_requested) return;
+        t_next = t_phys_s + 1.0 / config.physics_rate_hz;
       }
-      if (lidar && next_scan <= now) {
-        lidar->setTime(stamp);
-        const Pose body = state.pose();
-        Pose sensor;
-        sensor.position = body.position + body.orientation * config.lidar_offset.position;
-        sensor.orientation = body.orientation * config.lidar_offset.orientation;
-        PointCloud scan = lidar->scan(sensor, stamp);
-        std::vector<std::pair<PointCloud, Pose>> now_due;
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          faults.cloud(std::move(scan), sensor, stamp);
-          now_due = faults.dueClouds(stamp);
-        }
-        for (const auto& [cloud, pose] : now_due) publishCloud(cloud, pose);
-        next_scan = nextSlot(next_scan, scan_period, now);
+      if (t_next > t_s) break;
+      manual->set(t_next);
+      runDue(t_next);
+    }
+    manual->set(std::max(manual->now_s(), t_s));
+  }
+
+  // Lock-step take-off and landing: the simulation steps until the manoeuvre is over (a
+  // simulated minute at most: a climb that long is a fault, and the mission fails on it).
+  void stepWhile(Mode m) {
+    const double limit = manual->now_s() + 60.0, dt = 1.0 / config.physics_rate_hz;
+    while (manual->now_s() < limit) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (mode != m || stop_requested || !running) return;
       }
+      advanceTo(manual->now_s() + dt);
     }
   }
 
@@ -255,6 +311,10 @@ SimDrone::SimDrone(const ParamValues& params)
 SimDrone::~SimDrone() { stop(); }
 
 ClockPtr SimDrone::clock() const { return impl_->clock; }
+bool SimDrone::lockStepCapable() const { return impl_->manual != nullptr; }
+void SimDrone::advanceTo(double t_s) {
+  if (impl_->manual) impl_->advanceTo(t_s);
+}
 
 SensingLimits SimDrone::sensingLimits() const {
   const SimDroneConfig& c = impl_->config;
@@ -272,6 +332,11 @@ void SimDrone::start() {
   impl_->started = true;
   impl_->running = true;
   Impl* d = impl_.get();
+  if (impl_->manual) {  // lock-step: the caller advances the simulation
+    impl_->t_phys_s = impl_->clock->now_s();
+    impl_->next_odom = impl_->next_scan = impl_->next_track = impl_->t_phys_s;
+    return;
+  }
   impl_->thread = std::thread([d] {
     try {
       d->run();
@@ -333,6 +398,12 @@ bool SimDrone::onTakeOff(double altitude_m) {
   if (altitude_m > d.world.bounds.max.z()) return false;
   d.mode = Mode::TakingOff;
   d.target_altitude_m = altitude_m;
+  if (d.manual) {
+    lock.unlock();
+    d.stepWhile(Mode::TakingOff);
+    lock.lock();
+    return d.mode == Mode::Flying;
+  }
   d.wake.notify_all();
   d.done.wait(lock, [&] { return d.mode != Mode::TakingOff || d.stop_requested || !d.running; });
   return d.mode == Mode::Flying;
@@ -343,6 +414,12 @@ bool SimDrone::onLand() {
   Impl& d = *impl_;
   if (!d.running || d.stop_requested || d.mode != Mode::Flying) return false;
   d.mode = Mode::Landing;
+  if (d.manual) {
+    lock.unlock();
+    d.stepWhile(Mode::Landing);
+    lock.lock();
+    return d.mode == Mode::Landed;
+  }
   d.wake.notify_all();
   d.done.wait(lock, [&] { return d.mode != Mode::Landing || d.stop_requested || !d.running; });
   return d.mode == Mode::Landed;

@@ -79,6 +79,10 @@ struct ExecutiveConfig {
   double backoff_s = 1.5;             // clock seconds backing off along the flown path (escape speed)
   double mission_timeout_s = 600.0;   // clock seconds from take-off
   double first_odometry_timeout_s = 10.0;
+  // One thread steps the simulation and the executive in a fixed order on simulated time, so a
+  // seed replays byte for byte (executive.cpp: flyLockStep); needs a drone that can be stepped.
+  // Latencies are not measured this way: the real-time threads are.
+  bool lock_step = false;
   void validate() const;  // std::invalid_argument naming the bad field
 };
 

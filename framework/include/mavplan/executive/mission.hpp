@@ -63,6 +63,7 @@ struct MissionOptions {
   std::optional<double> speed;         // drone `real_time_factor`
   std::optional<std::string> planner;  // registry id
   std::optional<std::string> map_type;
+  bool lock_step = false;  // also executive.lock_step: a flight that replays from its seed
   std::function<void(const Progress&)> progress;
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT) to end the flight early
   // Told each warning as it arises, before take-off (e.g. a speed lowered to the safe cap).

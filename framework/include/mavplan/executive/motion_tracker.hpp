@@ -87,7 +87,13 @@ struct MotionConfig {
   double space_time_margin_m = 0.6;
   double space_time_step_s = 0.2;  // the profile search's time step
   double space_time_max_s = 10.0;  // its span: the longest plan, waits included
-  void validate() const;           // std::invalid_argument naming the bad field
+  // "first" takes a timed plan at once when it gets to its path's end at most this much later
+  // than flying it at full speed (a plan that stops short: going on at once when it ends); a
+  // longer wait asks the planner for a way round first, and waits only if there is none. 2 s:
+  // over forest_moving seeds 0-19 (lock-step) the shortest flights and fewest failed replans
+  // of 0 s, 2 s and "always wait" (docs/space_time.md).
+  double space_time_max_delay_s = 2.0;
+  void validate() const;  // std::invalid_argument naming the bad field
 };
 
 struct Cluster {

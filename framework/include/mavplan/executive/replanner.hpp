@@ -39,6 +39,10 @@ struct ReplannerConfig {
   // A start inside the inflated body's margin is moved to the nearest point clear of it within
   // this distance (0: off, plan with the plain body instead), and the hop prepended to the path.
   double start_escape_m = 1.0;
+  // > 0: each planner's time limit becomes an iteration budget of time limit x this (the
+  // planner stops after that many checks of its termination condition), so its answer does not
+  // depend on the machine's speed: lock-step flights. 0: wall-clock limits.
+  double iterations_per_s = 0.0;
 };
 
 // Planner ids that missed their hard deadline: not asked again by this replanner (each late

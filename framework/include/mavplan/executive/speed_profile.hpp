@@ -72,6 +72,10 @@ class SpeedProfile {
   std::vector<ProfileSample> samples_;
 };
 
+// The shortest time to fly length_m from start_speed_mps within the limits (no movers): the
+// baseline a timed plan's delay is measured against.
+double fastestTimeS(double length_m, double start_speed_mps, const SpeedProfileLimits& limits);
+
 // The profile along `path` (its first point is the vehicle's position at now_s, moving along it
 // at start_speed_mps) that keeps clear of `movers` as predicted from now_s, or nullopt with the
 // reason in *why (the start itself is blocked for every choice of speed, or no safe place to

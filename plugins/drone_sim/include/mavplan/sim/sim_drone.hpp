@@ -37,6 +37,7 @@ struct FaultConfig {
 struct SimDroneConfig {
   std::uint64_t seed = 0;         // forest (when loaded from params) and all noise
   double real_time_factor = 1.0;  // simulated seconds per wall second
+  bool lock_step = false;         // no sim thread: advanceTo() steps it (a replayable flight)
   Vec3 start_position = Vec3::Zero();
   double start_yaw_rad = 0.0;
   double body_radius_m = 0.3;
@@ -73,8 +74,10 @@ class SimDrone final : public DroneInterface, public SimulationTruth {
   SensingLimits sensingLimits() const override;  // the lidar's range and rate, the vehicle's lag
   GroundTruth groundTruth() const override;
   WorldSketch worldSketch() const override;
-  void start() override;  // starts the sim thread (once; later calls do nothing)
-  void stop() override;   // joins it; idempotent
+  bool lockStepCapable() const override;  // lock_step set
+  void advanceTo(double t_s) override;    // lock-step: simulate up to t_s in the caller's thread
+  void start() override;                  // starts the sim thread (once; later calls do nothing)
+  void stop() override;                   // joins it; idempotent
 
   // The vehicle's true state now (no noise), for tests and tools.
   VehicleState trueState() const;
