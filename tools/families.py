@@ -31,11 +31,11 @@ FAMILIES = {
     "zigzag": ("a mover zig-zagging across the route towards the vehicle", [dict(family="zigzag", radius_m="[2, 3]", spacing_m="[2, 3]", speed_mps="[0.8, 1.5]")], ""),
     "walkers": ("walkers at ground level crossing among the trunks", [dict(family="crossing", angle_deg="[60, 120]", count="[2, 3]", spacing_m="[3, 6]", speed_mps="[0.8, 1.4]", z_m="0.9", shape=WALKER)], ""),
     "occluded": ("a mover stepping out from behind a wide trunk beside the route", [dict(family="occluded", angle_deg="[75, 105]", timing_s="[-0.5, 0.5]")], ""),
-    # The mover bounces inside the corridor for the whole flight (span 16 m, walls 20 m): passing
-    # needs the moment it is at the far end. Shard 1 flew this; a span beyond the walls, so the
-    # mover leaves, is the intended family (docs/campaign.md).
+    # The mover's line runs 20 m either way of the meeting point, past both ends of the 20 m
+    # walls, so it leaves the corridor. (Shard 1 flew span 16: the mover bounced inside the
+    # corridor for the whole flight, and passing needed the moment it was at the far end.)
     "corridor": ("a 3 m corridor between walls, shared with a mover coming down it",
-                 [dict(family="head_on", at_m="[25, 30]", lateral_m="[-0.4, 0.4]", speed_mps="[0.6, 1.2]", span_m="16")],
+                 [dict(family="head_on", at_m="[25, 30]", lateral_m="[-0.4, 0.4]", speed_mps="[0.6, 1.2]", span_m="40")],
                  "obstacles:\n  - {type: box, center: [27, 1.75, 3], size: [20, 0.5, 6]}\n  - {type: box, center: [27, -1.75, 3], size: [20, 0.5, 6]}\n"),
     "mixed": ("a crossing mover, a circling pole and an overtaker", [dict(family="crossing", at_m="[12, 20]"), dict(family="circling", at_m="[28, 34]", shape=POLE), dict(family="overtaking", at_m="[38, 44]", speed_mps="[2, 2.5]")], ""),
     "two_groups": ("two crossing groups from both sides", [dict(family="crossing", at_m="[12, 20]", count="[2, 4]"), dict(family="crossing", at_m="[30, 38]", count="[2, 4]")], ""),
@@ -94,16 +94,20 @@ def mission(name, what, motion=True, base_file="forest_moving.yaml", world=None)
     return "\n".join(out) + "\n"
 
 
-def bench(name, missions, what):
+def bench(name, missions, what, lock_step=False):
+    timing = ("lock_step: true   # replayable flights on simulated time, as fast as the machine allows: the\n"
+              "                  # safety figures (latencies only mean something in the real-time campaign)\n"
+              if lock_step else
+              "speed: 2          # 2x real time (planner time costs 2x simulated time: pessimistic)\n")
+    jobs = 2 if lock_step else 1
     return f"""# {what}: {len(missions)} families x 50 seeds = {50 * len(missions)} flights.
 # Written by tools/families.py. Shard it: --shard i/N (or --slurm N), then `mavplan bench merge`.
-#   build/bin/mavplan bench config/bench/{name}.yaml --out runs/{name} --jobs 1
+#   build/bin/mavplan bench config/bench/{name}.yaml --out runs/{name} --jobs {jobs}
 name: {name}
 kind: mission
 missions:
 """ + "".join(f"  - ../missions/{m}\n" for m in missions) + """seeds: {first: 0, count: 50}
-speed: 2          # 2x real time (planner time costs 2x simulated time: pessimistic)
-timeout_s: 600
+""" + timing + """timeout_s: 600
 """
 
 
@@ -129,6 +133,10 @@ def main():
         f.write(bench("campaign", missions, "The mover campaign (issue 15)"))
     with open(os.path.join(ROOT, "config/bench/campaign_motion_off.yaml"), "w") as f:
         f.write(bench("campaign_motion_off", off, "The same campaign with motion off (the paper's policy)"))
+    with open(os.path.join(ROOT, "config/bench/campaign_lock_step.yaml"), "w") as f:
+        f.write(bench("campaign_lock_step", missions, "The mover campaign in lock-step (replayable)", True))
+    with open(os.path.join(ROOT, "config/bench/campaign_motion_off_lock_step.yaml"), "w") as f:
+        f.write(bench("campaign_motion_off_lock_step", off, "The motion-off campaign in lock-step (replayable)", True))
     print(f"{len(FAMILIES)} families written, campaigns of {50 * len(missions)} flights (motion on and off)")
 
 

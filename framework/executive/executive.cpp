@@ -377,7 +377,9 @@ struct Executive::Impl {
         timed_first = timed.message;
       }
     }
-    ReplanOutcome outcome = replanner(job.request, job.snapshot);
+    ReplanRequest request = job.request;
+    if (waiting) request.time_limit_s = config.motion.space_time_detour_limit_s;
+    ReplanOutcome outcome = replanner(request, job.snapshot);
     if (outcome.solved && !timed_first.empty()) outcome.message = timed_first;  // why not timed
     if (!outcome.solved && waiting) {  // no way round: wait after all
       waiting->planner_time_s += outcome.planner_time_s;

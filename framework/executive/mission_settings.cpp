@@ -222,6 +222,9 @@ const SettingTable<MotionConfig>& motionSettings() {
        "`first` takes a timed plan at once when it reaches its path's end at most this much later than at "
        "full speed (a plan that stops short: going on when it ends); a longer wait asks the planner for a "
        "way round first and waits only if there is none"},
+      {"space_time_detour_limit_s", &M::space_time_detour_limit_s, "s", 0.001, 100,
+       "the planner's time limit for that way round (a timed plan is at hand: a long search only adds "
+       "latency)"},
   };
   return table;
 }

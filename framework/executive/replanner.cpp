@@ -122,9 +122,11 @@ std::optional<Vec3> nearestFreeStart(const ObstacleQuery& map, const Vec3& p, co
 }
 }  // namespace
 
-ReplanOutcome replanOnSnapshot(std::shared_ptr<const PlannerRegistry> registry, const ReplannerConfig& config,
-                               const ReplanRequest& request, const ObstacleQueryPtr& snapshot,
-                               PlannerQuarantine* quarantine) {
+ReplanOutcome replanOnSnapshot(std::shared_ptr<const PlannerRegistry> registry,
+                               const ReplannerConfig& configured, const ReplanRequest& request,
+                               const ObstacleQueryPtr& snapshot, PlannerQuarantine* quarantine) {
+  ReplannerConfig config = configured;
+  if (request.time_limit_s > 0.0) config.time_limit_s = std::min(config.time_limit_s, request.time_limit_s);
   ReplanOutcome out;
   if (!snapshot) {
     out.message = "no map snapshot";

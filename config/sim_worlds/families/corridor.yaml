@@ -12,4 +12,4 @@ obstacles:
   - {type: box, center: [27, 1.75, 3], size: [20, 0.5, 6]}
   - {type: box, center: [27, -1.75, 3], size: [20, 0.5, 6]}
 encounters:
-  - {family: head_on, at_m: [25, 30], lateral_m: [-0.4, 0.4], speed_mps: [0.6, 1.2], span_m: 16, route: {from: [0, 0, 2], to: [50, 0, 2]}, shape: {type: sphere, radius: 0.4}}
+  - {family: head_on, at_m: [25, 30], lateral_m: [-0.4, 0.4], speed_mps: [0.6, 1.2], span_m: 40, route: {from: [0, 0, 2], to: [50, 0, 2]}, shape: {type: sphere, radius: 0.4}}

@@ -45,6 +45,7 @@ struct MissionBench {
   std::vector<std::string> planners;  // empty: each mission's own
   std::vector<std::string> maps;      // empty: each mission's own
   std::optional<double> speed;
+  bool lock_step = false;  // fly --lock-step: replayable flights, as fast as the machine allows
   double timeout_s = 600.0;
 };
 
@@ -87,7 +88,8 @@ std::string joined(const std::vector<std::string>& v) {
 // Parses the file and checks every mission, planner id and map type: nothing flies otherwise.
 MissionBench loadMissionBench(const std::string& path, std::vector<Flight>& flights) {
   const ConfigNode root = ConfigNode::loadFile(path);
-  root.allowOnly({"name", "kind", "missions", "seeds", "planners", "maps", "speed", "timeout_s"});
+  root.allowOnly(
+      {"name", "kind", "missions", "seeds", "planners", "maps", "speed", "lock_step", "timeout_s"});
   MissionBench b;
   b.file = fs::absolute(path).string();
   b.name = root.getString("name", fs::path(path).stem().string());
@@ -98,6 +100,11 @@ MissionBench loadMissionBench(const std::string& path, std::vector<Flight>& flig
   if (auto p = root.optional("planners")) b.planners = readStrings(*p);
   if (auto m = root.optional("maps")) b.maps = readStrings(*m);
   if (root.has("speed")) b.speed = root.required("speed").asDouble(1e-3, 1e4);
+  b.lock_step = root.getBool("lock_step", false);
+  if (b.lock_step && b.speed)
+    throw ConfigError(root.required("speed").where() +
+                      ": speed and lock_step exclude each other (a lock-step "
+                      "flight runs on simulated time, as fast as the machine allows)");
   b.timeout_s = root.getDouble("timeout_s", 600.0, 1.0, 1e6);
 
   const auto catalog = std::make_shared<const PluginCatalog>();  // one for every mission of the bench
@@ -211,6 +218,7 @@ std::vector<FlightRow> flyAll(const MissionBench& b, const std::vector<Flight>& 
               f.map,
               "--quiet"};
     if (b.speed) t.argv.insert(t.argv.end(), {"--speed", bench::fmt(*b.speed, 6)});
+    if (b.lock_step) t.argv.push_back("--lock-step");
     t.log_path = dirOf(i) + "/fly.log";
     t.timeout_s = b.timeout_s;
     tasks.push_back(std::move(t));

@@ -93,6 +93,9 @@ struct MotionConfig {
   // over forest_moving seeds 0-19 (lock-step) the shortest flights and fewest failed replans
   // of 0 s, 2 s and "always wait" (docs/space_time.md).
   double space_time_max_delay_s = 2.0;
+  // ... and gives the planner at most this long for it: with a timed plan at hand, a slow search
+  // for a way round only adds latency (a failed attempt used to cost the full time limit).
+  double space_time_detour_limit_s = 0.02;
   void validate() const;  // std::invalid_argument naming the bad field
 };
 

@@ -51,6 +51,9 @@ struct ReplanRequest {
   Path3 target;               // T_online from start to goal: the path the replan should hug
   Vec3 conflict_point = Vec3::Zero();
   double conflict_distance_m = 0.0;  // along the path from P_current to the first conflict
+  // > 0: the planner gets at most this long (the space-time stage asks for a quick way round
+  // when it has a slower timed plan at hand); 0: the replanner's own limit.
+  double time_limit_s = 0.0;
 };
 
 struct EstimatorUpdate {
