@@ -5,6 +5,11 @@ flights, at the goal, collisions, min clearance, the longest hold, replans, repl
 why. Reads DIR/results.csv and DIR/runs/*/{summary,row}.json, events.csv.
 
   tools/campaign_table.py runs/campaign > docs/campaign/table.md
+  tools/campaign_table.py --lock-step runs/campaign-ls   # a lock-step campaign: no latency target
+
+A lock-step campaign's latencies are wall times of synchronous calls between simulated events,
+not real-time replan latencies (docs/lock_step.md): --lock-step leaves them out of the table and
+of the targets.
 
 A hold is a stretch after take-off in which the vehicle is held (states replanning, hovering,
 emergency_stop) rather than following or evading: with keep_flying_while_replanning false it
@@ -49,9 +54,12 @@ def pct(values, q):  # nearest rank
 
 
 def main():
-    if len(sys.argv) != 2:
+    args = sys.argv[1:]
+    lock_step = "--lock-step" in args
+    args = [a for a in args if a != "--lock-step"]
+    if len(args) != 1:
         sys.exit(__doc__)
-    root = sys.argv[1]
+    root = args[0]
     families = {}
     for run in sorted(glob.glob(os.path.join(root, "runs", "*"))):
         try:
@@ -83,9 +91,10 @@ def main():
     if not families:
         sys.exit("no flights under " + root)
 
-    print("| family | flights | at goal | collisions | min clearance (m) | longest hold (s) | replans (median) "
-          "| latency p99: worst flight / pooled (ms) | cross-track max, median (m) |")
-    print("|---|---:|---:|---:|---:|---:|---:|---|---:|")
+    latency_head = "" if lock_step else " latency p99: worst flight / pooled (ms) |"
+    print("| family | flights | at goal | collisions | min clearance (m) | longest hold (s) | replans (median) |"
+          + latency_head + " cross-track max, median (m) |")
+    print("|---|---:|---:|---:|---:|---:|---:|" + ("" if lock_step else "---|") + "---:|")
     misses = []
     total = goal = collided = 0
     for name, flights in sorted(families.items()):
@@ -98,9 +107,10 @@ def main():
         clear = [f["clearance"] for f in flights if isinstance(f["clearance"], (int, float))]
         pooled = [x for f in flights for x in f["latencies"]]
         xt = [f["cross_track"] for f in flights if isinstance(f["cross_track"], (int, float))]
+        latency = "" if lock_step else f" {max(f['p99'] for f in flights):.1f} / {pct(pooled, 0.99):.1f} |"
         print(f"| {name} | {n} | {g}/{n} | {c} | {min(clear):.2f} | {max(f['hold'] for f in flights):.2f} | "
-              f"{statistics.median(f['replans'] for f in flights):.0f} | {max(f['p99'] for f in flights):.1f} / "
-              f"{pct(pooled, 0.99):.1f} | {statistics.median(xt) if xt else float('nan'):.2f} |")
+              f"{statistics.median(f['replans'] for f in flights):.0f} |{latency} "
+              f"{statistics.median(xt) if xt else float('nan'):.2f} |")
         for f in flights:
             why = []
             if not f["goal"]:
@@ -109,7 +119,7 @@ def main():
                 why.append(f"{f['collisions']} collision(s)")
             if f["hold"] > 2.0:
                 why.append(f"held {f['hold']:.2f} s")
-            if f["p99"] >= 20.0:
+            if f["p99"] >= 20.0 and not lock_step:
                 why.append(f"replan p99 {f['p99']:.0f} ms")
             if why:
                 misses.append((name, f, why))
