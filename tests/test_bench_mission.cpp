@@ -167,6 +167,13 @@ TEST(BenchMission, BadNamesAreRejectedBeforeAnyFlight) {
   const CliRun flag = runCli("bench " + benchFile("bench_mission_flag", "") + " --runs 3 --out " + out);
   EXPECT_EQ(flag.status, 2) << flag.all();
   EXPECT_FALSE(fs::exists(out));
+
+  // A lock-step sweep runs on simulated time: a speed means nothing there.
+  const CliRun both = runCli("bench " + benchFile("bench_mission_lock_step_speed", "lock_step: true\n") +
+                             " --out " + out);  // benchFile's sweeps have a speed
+  EXPECT_EQ(both.status, 2) << both.all();
+  EXPECT_NE(both.all().find("speed and lock_step exclude each other"), std::string::npos) << both.all();
+  EXPECT_FALSE(fs::exists(out));
 }
 
 namespace {

@@ -132,3 +132,14 @@ TEST(MissionSettings, TheMissionReadmeHasEveryBlocksTableAsDeclared) {
         << " table differs from framework/executive/mission_settings.cpp";
   }
 }
+
+TEST(MissionSettings, ASpaceTimeModeOtherThanItsThreeIsRefusedByName) {
+  ExecutiveConfig c;
+  c.motion.space_time = "sometimes";
+  EXPECT_EQ(messageOf<std::invalid_argument>([&] { c.validate(); }),
+            "motion: space_time must be off, fallback or first, not 'sometimes'");
+  for (const char* ok : {"off", "fallback", "first"}) {
+    c.motion.space_time = ok;
+    EXPECT_NO_THROW(c.validate()) << ok;
+  }
+}
