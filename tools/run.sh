@@ -6,4 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/deps.sh
 bash tools/build.sh release mavplan_runtime  # the CLI and plugins only; tools/test.sh builds the rest
-./build/bin/mavplan fly config/missions/forest_moving.yaml --seed 1 "$@"
+# Seed 1 unless the caller gives one (the CLI takes --seed once).
+seed=(--seed 1)
+for a in "$@"; do [[ $a == --seed || $a == --seed=* ]] && seed=(); done
+./build/bin/mavplan fly config/missions/forest_moving.yaml "${seed[@]}" "$@"

@@ -100,7 +100,11 @@ int run(const FlyOptions& o, const CLI::App& cmd) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << std::fixed << std::setprecision(2);
   std::cout << "mission   " << result.name << " (planner " << result.planner_id << ", map " << result.map_type
-            << ", seed " << result.seed << ", speed x" << result.speed << ")\n";
+            << ", seed " << result.seed;
+  if (o.lock_step)
+    std::cout << ", lock-step)\n";  // simulated time, as fast as the machine allows
+  else
+    std::cout << ", speed x" << result.speed << ")\n";
   std::cout << "result    " << (result.reached_goal ? "goal reached" : "goal NOT reached") << " ("
             << result.final_state << (result.reason.empty() ? "" : ": " + result.reason) << "), "
             << result.collisions << " collisions, min clearance " << result.min_clearance_m << " m\n";
