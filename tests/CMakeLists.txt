@@ -97,6 +97,8 @@ mavplan_test(test_motion_tracker test_motion_tracker.cpp)
 mavplan_test(test_speed_profile test_speed_profile.cpp)
 target_link_libraries(test_speed_profile PRIVATE mavplan_executive)
 target_link_libraries(test_motion_tracker PRIVATE mavplan_executive)
+mavplan_test(test_track_lifecycle test_track_lifecycle.cpp test_prediction_score.cpp)
+target_link_libraries(test_track_lifecycle PRIVATE mavplan_executive)
 # Perception cloud pipeline (issue 4).
 mavplan_test(test_cloud_pipeline test_cloud_pipeline.cpp)
 target_link_libraries(test_cloud_pipeline PRIVATE mavplan_perception)

@@ -410,4 +410,14 @@ TEST(Fly, ALockStepFlightReplaysFromItsSeedByteForByte) {
   EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 300);  // 15 Hz over a 40 s flight
   EXPECT_TRUE(a == b) << "trajectory.csv differs between two lock-step flights of one seed";
   EXPECT_EQ(eventTimes(out[0] + "/events.csv"), eventTimes(out[1] + "/events.csv"));
+  // The simulator knows where its movers go: the tracker's predictions are scored against it.
+  // forest_moving's movers (two crossing the route, a circling pole) are tracked 1 s ahead to
+  // within a few decimetres while their motion is smooth (docs/prediction.md).
+  const auto j = nlohmann::json::parse(std::ifstream(out[0] + "/summary.json"));
+  ASSERT_TRUE(j.contains("prediction_error_m")) << j.dump(2);
+  const auto& p = j["prediction_error_m"];
+  EXPECT_GT(p["matched_tracks"].get<int>(), 0);
+  EXPECT_GT(p["1s"]["count"].get<int>(), 50);
+  EXPECT_LT(p["steady"]["1s"]["p50"].get<double>(), 0.4);
+  EXPECT_LE(p["steady"]["1s"]["p50"].get<double>(), p["steady"]["3s"]["p50"].get<double>());
 }

@@ -243,4 +243,9 @@ TEST(MoverMask, TheMoversOwnPointsAreFreedAndEverythingElseStays) {
   EXPECT_FALSE(maskMovers(map, {m}, 0.0)->isSegmentFree(Vec3(3, 0, 2), Vec3(6, 0, 2), body));
   // No movers: the map itself.
   EXPECT_EQ(maskMovers(map, {}, 0.0), map);
+  // A coasted mover (unseen in the latest scan) left no points where it is predicted: whatever
+  // is there, such as the trunk it merged with, stays.
+  m.z_min = 0.0, m.z_max = 4.0;
+  m.coasted = true;
+  EXPECT_FALSE(maskMovers(map, {m}, 0.0)->isSegmentFree(Vec3(3, 0, 2), Vec3(6, 0, 2), body));
 }

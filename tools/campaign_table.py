@@ -45,6 +45,25 @@ def longest_hold(events_csv):
     return longest
 
 
+def median_of(values):
+    values = [v for v in values if isinstance(v, (int, float))]
+    return statistics.median(values) if values else float("nan")
+
+
+def prediction_cells(flights):
+    """Median over the family's flights of each flight's prediction error p50 (the tracker's
+    predicted displacement against the simulator's truth, summary.json prediction_error_m): while
+    the true motion stays smooth, and over every sample (line movers turning back at their ends
+    and zig-zag corners included); "-" without movers."""
+    scored = [f["prediction"] for f in flights if f["prediction"] and f["prediction"]["1s"]["count"]]
+    if not scored:
+        return "- | - | -"
+    def p50s(pick):
+        return " / ".join(f"{median_of(pick(p)[h]['p50'] for p in scored):.2f}" for h in ("1s", "2s", "3s"))
+    phantoms = median_of(p["phantom_tracks"] for p in scored)
+    return f"{p50s(lambda p: p['steady'])} | {p50s(lambda p: p)} | {phantoms:.0f}"
+
+
 def pct(values, q):  # nearest rank
     v = sorted(values)
     if not v:
@@ -85,6 +104,7 @@ def main():
             "p99": row.get("replan_latency_p99_ms") or 0.0,
             "latencies": latencies,
             "cross_track": (summary.get("cross_track_m") or {}).get("max"),
+            "prediction": summary.get("prediction_error_m"),
             "failure": row.get("failure", ""),
         }
         families.setdefault(row["mission"], []).append(flight)
@@ -93,8 +113,8 @@ def main():
 
     latency_head = "" if lock_step else " latency p99: worst flight / pooled (ms) |"
     print("| family | flights | at goal | collisions | min clearance (m) | longest hold (s) | replans (median) |"
-          + latency_head + " cross-track max, median (m) |")
-    print("|---|---:|---:|---:|---:|---:|---:|" + ("" if lock_step else "---|") + "---:|")
+          + latency_head + " cross-track max, median (m) | prediction error p50 at 1 / 2 / 3 s, smooth motion (m) | the same, every sample (m) | phantom tracks (median) |")
+    print("|---|---:|---:|---:|---:|---:|---:|" + ("" if lock_step else "---|") + "---:|---:|---:|---:|")
     misses = []
     total = goal = collided = 0
     for name, flights in sorted(families.items()):
@@ -110,7 +130,7 @@ def main():
         latency = "" if lock_step else f" {max(f['p99'] for f in flights):.1f} / {pct(pooled, 0.99):.1f} |"
         print(f"| {name} | {n} | {g}/{n} | {c} | {min(clear):.2f} | {max(f['hold'] for f in flights):.2f} | "
               f"{statistics.median(f['replans'] for f in flights):.0f} |{latency} "
-              f"{statistics.median(xt) if xt else float('nan'):.2f} |")
+              f"{statistics.median(xt) if xt else float('nan'):.2f} | {prediction_cells(flights)} |")
         for f in flights:
             why = []
             if not f["goal"]:

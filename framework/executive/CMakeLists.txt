@@ -15,6 +15,7 @@ add_library(mavplan_executive SHARED
   replanner.cpp
   motion_tracker.cpp
   predicted_obstacles.cpp
+  prediction_score.cpp
   evasion.cpp
   mission.cpp
   mission_settings.cpp

@@ -187,7 +187,8 @@ struct Executive::Impl {
   // --- logs, each owned by one thread (read after join), except events
   std::mutex events_mutex;
   std::vector<ExecEvent> events;
-  std::shared_ptr<FlightRecordSink> sink;       // set before run(); then the logs below stay empty
+  std::shared_ptr<FlightRecordSink> sink;  // set before run(); then the logs below stay empty
+  std::function<void(const std::vector<MovingObstacle>&)> mover_observer;  // set before run()
   FlightViewer* viewer = nullptr;               // the drone, when it displays the executive's work
   double next_view_s = -1e300;                  // estimator thread
   bool target_shown = false;                    // estimator thread
@@ -298,7 +299,9 @@ struct Executive::Impl {
         // The raw scan, not the processed cloud: that one merges scans (smearing movers)
         // and is cropped to the avoid zone (too late to see a mover coming).
         work.tracker->update(transformToWorld(item.first, item.second), item.second.position);
-        movers.put(work.tracker->movers());
+        std::vector<MovingObstacle> tracked = work.tracker->movers();
+        if (mover_observer) mover_observer(tracked);
+        movers.put(std::move(tracked));
       }
       map_ready = true;
       ++clouds;
@@ -815,6 +818,39 @@ struct Executive::Impl {
     }
   }
 
+  // Ends the flight in `s` unless it has ended already.
+  void endAs(ExecState s, const std::string& why) {
+    if (state.load() != ExecState::Done && state.load() != ExecState::Failed) finish(s, why);
+  }
+
+  // Arms and takes off to the first waypoint's height (or takeoff_altitude_m); true when
+  // airborne, in state Following. Otherwise the flight has failed, with the drone's refusal.
+  bool takeOff(ExecutiveResult& result) {
+    setState(ExecState::TakingOff, "");
+    const double altitude =
+        std::isnan(config.takeoff_altitude_m) ? estimator->target().front().z() : config.takeoff_altitude_m;
+    if (!drone->arm() && drone->state() != PlatformState::Landed) {
+      endAs(ExecState::Failed, std::string("arm refused in state ") + toString(drone->state()));
+      return false;
+    }
+    if (!drone->takeOff(altitude)) {
+      endAs(ExecState::Failed, std::string("take-off refused in state ") + toString(drone->state()));
+      return false;
+    }
+    result.takeoff_s = clock->now_s();
+    if (sink) sink->tookOff(result.takeoff_s);
+    setState(ExecState::Following, "airborne");
+    return true;
+  }
+
+  // The flight is over, however it ended: its end time recorded, every loop told to stop.
+  void endFlight(ExecutiveResult& result) {
+    endAs(ExecState::Failed, "stopped");
+    result.end_s = clock->now_s();
+    if (sink) sink->ended(result.end_s);
+    requestStop();
+  }
+
   ExecutiveResult run() {
     ExecutiveResult result;
     result.target = estimator->target();
@@ -829,27 +865,14 @@ struct Executive::Impl {
     std::thread cloud_thread([this] { cloudLoop(); });
     std::thread odometry_thread;
     std::thread estimator_thread, planner_thread, command_thread;
-    auto end = [&](ExecState s, const std::string& why) {
-      if (state.load() != ExecState::Done && state.load() != ExecState::Failed) finish(s, why);
-    };
     try {
       const bool have_odometry =
           odom_in.waitFilled(clock->wallTimeAt(clock->now_s() + config.first_odometry_timeout_s));
       if (!have_odometry) {
-        end(ExecState::Failed, stop ? "stopped" : "no odometry from the drone");
+        endAs(ExecState::Failed, stop ? "stopped" : "no odometry from the drone");
       } else {
         odometry_thread = std::thread([this] { odometryLoop(); });
-        setState(ExecState::TakingOff, "");
-        const double altitude = std::isnan(config.takeoff_altitude_m) ? estimator->target().front().z()
-                                                                      : config.takeoff_altitude_m;
-        if (!drone->arm() && drone->state() != PlatformState::Landed) {
-          end(ExecState::Failed, std::string("arm refused in state ") + toString(drone->state()));
-        } else if (!drone->takeOff(altitude)) {
-          end(ExecState::Failed, std::string("take-off refused in state ") + toString(drone->state()));
-        } else {
-          result.takeoff_s = clock->now_s();
-          if (sink) sink->tookOff(result.takeoff_s);
-          setState(ExecState::Following, "airborne");
+        if (takeOff(result)) {
           command_thread = std::thread([this] { commandLoop(); });
           planner_thread = std::thread([this] { plannerLoop(); });
           estimator_thread = std::thread([this] { estimatorLoop(); });
@@ -858,13 +881,9 @@ struct Executive::Impl {
         }
       }
     } catch (const std::exception& e) {
-      end(ExecState::Failed, e.what());
+      endAs(ExecState::Failed, e.what());
     }
-    if (state.load() != ExecState::Done && state.load() != ExecState::Failed)
-      end(ExecState::Failed, "stopped");
-    result.end_s = clock->now_s();
-    if (sink) sink->ended(result.end_s);
-    requestStop();
+    endFlight(result);
     for (std::thread* t :
          {&estimator_thread, &command_thread, &planner_thread, &odometry_thread, &cloud_thread})
       if (t->joinable()) t->join();
@@ -887,9 +906,6 @@ struct Executive::Impl {
   }
 
   void flyLockStep(ExecutiveResult& result) {
-    auto end = [&](ExecState s, const std::string& why) {
-      if (state.load() != ExecState::Done && state.load() != ExecState::Failed) finish(s, why);
-    };
     CloudWork clouds_work = cloudWork();
     drone->setOdometryCallback([this](const Odometry& o) {
       odom_in.put(o);
@@ -904,46 +920,30 @@ struct Executive::Impl {
       const double first_by = clock->now_s() + config.first_odometry_timeout_s;
       while (!pose.latest() && clock->now_s() < first_by && !stop) drone->advanceTo(clock->now_s() + 0.01);
       if (!pose.latest()) {
-        end(ExecState::Failed, stop ? "stopped" : "no odometry from the drone");
-      } else {
-        setState(ExecState::TakingOff, "");
-        const double altitude = std::isnan(config.takeoff_altitude_m) ? estimator->target().front().z()
-                                                                      : config.takeoff_altitude_m;
-        if (!drone->arm() && drone->state() != PlatformState::Landed) {
-          end(ExecState::Failed, std::string("arm refused in state ") + toString(drone->state()));
-        } else if (!drone->takeOff(altitude)) {  // the drone steps itself through the climb
-          end(ExecState::Failed, std::string("take-off refused in state ") + toString(drone->state()));
-        } else {
-          result.takeoff_s = clock->now_s();
-          if (sink) sink->tookOff(result.takeoff_s);
-          setState(ExecState::Following, "airborne");
-          EstimatorWork loop = estimatorWork();
-          CommandGenerator generator(config.controller);
-          const double command_period = 1.0 / config.controller.command_rate_hz;
-          double next_cycle = loop.start_s, next_command = loop.start_s, last_command = loop.start_s;
-          while (!ended()) {
-            const double t = std::min(next_cycle, next_command);
-            drone->advanceTo(t);
-            if (t >= next_cycle) {
-              estimatorCycle(loop, t);
-              next_cycle += loop.period;
-              if (std::optional<Job> job = plan_request.take()) planNow(*job);
-            }
-            if (t >= next_command) {
-              commandTick(generator, t, last_command);
-              next_command += command_period;
-            }
+        endAs(ExecState::Failed, stop ? "stopped" : "no odometry from the drone");
+      } else if (takeOff(result)) {  // the drone steps itself through the climb
+        EstimatorWork loop = estimatorWork();
+        CommandGenerator generator(config.controller);
+        const double command_period = 1.0 / config.controller.command_rate_hz;
+        double next_cycle = loop.start_s, next_command = loop.start_s, last_command = loop.start_s;
+        while (!ended()) {
+          const double t = std::min(next_cycle, next_command);
+          drone->advanceTo(t);
+          if (t >= next_cycle) {
+            estimatorCycle(loop, t);
+            next_cycle += loop.period;
+            if (std::optional<Job> job = plan_request.take()) planNow(*job);
+          }
+          if (t >= next_command) {
+            commandTick(generator, t, last_command);
+            next_command += command_period;
           }
         }
       }
     } catch (const std::exception& e) {
-      end(ExecState::Failed, e.what());
+      endAs(ExecState::Failed, e.what());
     }
-    if (state.load() != ExecState::Done && state.load() != ExecState::Failed)
-      end(ExecState::Failed, "stopped");
-    result.end_s = clock->now_s();
-    if (sink) sink->ended(result.end_s);
-    requestStop();
+    endFlight(result);
     // The landing steps the drone too: nothing of this flight's is fed from here on (no other
     // thread calls the drone's callbacks in lock-step, so they may change now).
     drone->setCloudCallback(nullptr);
@@ -1006,6 +1006,9 @@ void Executive::requestStop() { impl_->requestStop(); }
 void Executive::setRecordSink(std::shared_ptr<FlightRecordSink> sink) {
   impl_->sink = std::move(sink);
   if (impl_->sink) impl_->replans.keepPathsOfLast(FlightRecordSink::kKeptReplanPaths);
+}
+void Executive::setMoverObserver(std::function<void(const std::vector<MovingObstacle>&)> observer) {
+  impl_->mover_observer = std::move(observer);
 }
 void Executive::setProgressCallback(std::function<void(const Progress&)> callback) {
   impl_->progress = std::move(callback);

@@ -246,6 +246,14 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
     record = std::make_shared<StreamingFlightRecord>(options.record_dir);
     exec.setRecordSink(record);
   }
+  // A simulator knows where its movers really go: score the tracker's predictions against it.
+  std::shared_ptr<PredictionScorer> scorer;
+  const auto* truth = dynamic_cast<const SimulationTruth*>(drone.get());
+  if (truth && executive.motion.enabled && !truth->moverCentersAt(0.0).empty()) {
+    scorer =
+        std::make_shared<PredictionScorer>([drone, truth](double t_s) { return truth->moverCentersAt(t_s); });
+    exec.setMoverObserver([scorer](const std::vector<MovingObstacle>& movers) { scorer->observe(movers); });
+  }
   // The interrupt flag (set by a signal handler, which can do nothing else safely) is watched
   // apart from the flight's own threads, so it ends the flight in any state.
   std::atomic<bool> landed{false};
@@ -266,7 +274,8 @@ MissionResult runMission(const MissionSpec& spec, const MissionOptions& options)
   landed = true;
   out.drone_counters = drone->counters();
   if (watcher.joinable()) watcher.join();
-  if (const auto* truth = dynamic_cast<const SimulationTruth*>(drone.get())) {  // a simulator
+  if (scorer) out.prediction = scorer->score();
+  if (truth) {  // a simulator
     out.sketch = truth->worldSketch();
     const GroundTruth gt = truth->groundTruth();
     out.collisions = gt.collisions;

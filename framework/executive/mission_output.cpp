@@ -29,6 +29,13 @@ std::ofstream openOut(const std::string& path) {
 
 }  // namespace
 
+namespace {
+nlohmann::json percentilesJson(const Percentiles& p) {
+  return {
+      {"p50", jsonNumber(p.p50)}, {"p99", jsonNumber(p.p99)}, {"max", jsonNumber(p.max)}, {"count", p.count}};
+}
+}  // namespace
+
 std::string summaryJson(const MissionResult& r) {
   nlohmann::json j;
   j["mission"] = r.name;
@@ -66,20 +73,21 @@ std::string summaryJson(const MissionResult& r) {
           {jsonNumber(c.position.x()), jsonNumber(c.position.y()), jsonNumber(c.position.z())}}});
   j["path_cost"] = jsonNumber(r.path_cost);
   j["command_rate_hz"] = jsonNumber(r.command_rate_hz);
-  const Percentiles& cycles = r.estimator_cycle_ms;
-  j["estimator_cycle_ms"] = {{"p50", jsonNumber(cycles.p50)},
-                             {"p99", jsonNumber(cycles.p99)},
-                             {"max", jsonNumber(cycles.max)},
-                             {"count", cycles.count}};
-  j["cross_track_m"] = {{"p50", jsonNumber(r.cross_track_m.p50)},
-                        {"p99", jsonNumber(r.cross_track_m.p99)},
-                        {"max", jsonNumber(r.cross_track_m.max)},
-                        {"count", r.cross_track_m.count}};
+  j["estimator_cycle_ms"] = percentilesJson(r.estimator_cycle_ms);
+  j["cross_track_m"] = percentilesJson(r.cross_track_m);
+  if (r.prediction) {  // the tracker's predicted displacement against the simulator's truth
+    nlohmann::json& p = j["prediction_error_m"];
+    for (std::size_t h = 0; h < PredictionScore::kHorizonsS.size(); ++h) {
+      const Percentiles& e = r.prediction->error_m[h];
+      const std::string key = std::to_string(static_cast<int>(PredictionScore::kHorizonsS[h])) + "s";
+      p[key] = percentilesJson(e);
+      p["steady"][key] = percentilesJson(r.prediction->steady_error_m[h]);
+    }
+    p["matched_tracks"] = r.prediction->matched_tracks;
+    p["phantom_tracks"] = r.prediction->phantom_tracks;
+  }
   j["clouds"] = r.run.clouds;
-  j["cloud_to_map_ms"] = {{"p50", jsonNumber(r.run.cloud_to_map_ms.p50)},
-                          {"p99", jsonNumber(r.run.cloud_to_map_ms.p99)},
-                          {"max", jsonNumber(r.run.cloud_to_map_ms.max)},
-                          {"count", r.run.cloud_to_map_ms.count}};
+  j["cloud_to_map_ms"] = percentilesJson(r.run.cloud_to_map_ms);
   j["process_cpu_s"] = jsonNumber(r.process_cpu_s);
   j["drone_counters"] = nlohmann::json::object();
   for (const auto& [name, value] : r.drone_counters) j["drone_counters"][name] = value;

@@ -155,6 +155,9 @@ const SettingTable<MotionConfig>& motionSettings() {
       {"max_range_m", &M::max_range_m, "m", 0.1, 1e3, "points further from the sensor are not clustered"},
       {"max_cluster_extent_m", &M::max_cluster_extent_m, "m", 0.01, 100,
        "wider clusters (walls, merged trunks) are never movers"},
+      {"vertical_link_m", &M::vertical_link_m, "m", 0.01, 100,
+       "cells of adjacent columns up to this far apart vertically join one cluster (a lidar's rings on one "
+       "trunk; voxel_m: 26-connected only)"},
       {"min_cluster_points", &M::min_cluster_points, "", 1, 1e6, "smaller clusters are noise"},
       {"fov_up_deg", &M::fov_up_deg, "deg", -90, 90,
        "top of the lidar's vertical field of view (VLP-16); set it to your sensor's"},
@@ -177,9 +180,23 @@ const SettingTable<MotionConfig>& motionSettings() {
        "fitted turn rates are clamped to this (a faster turn is more likely noise than motion)"},
       {"min_speed_mps", &M::min_speed_mps, "m/s", 0.001, 100,
        "slower tracks are static (the visible face of a trunk wobbles as the vehicle moves)"},
+      {"min_travel_ratio", &M::min_travel_ratio, "", 0, 1,
+       "a mover's centroid must have moved at least this x its speed x its history's span (minus "
+       "travel_slack_m): a trunk jittering as the vehicle passes goes nowhere"},
+      {"travel_slack_m", &M::travel_slack_m, "m", 0, 100, "the centroid jitter allowed by that test"},
       {"max_speed_mps", &M::max_speed_mps, "m/s", 0.01, 1000,
        "faster tracks are wrong associations, ignored"},
       {"track_timeout_s", &M::track_timeout_s, "s", 0.01, 100, "a track unseen this long is dropped"},
+      {"coast_s", &M::coast_s, "s", 0, 100,
+       "... unless the lidar could not have seen it (its predicted position outside the lidar's vertical "
+       "view, "
+       "within blind_range_m, or behind or inside another cluster): then it is kept, predicted along its "
+       "motion, "
+       "this long after it was last seen (0: dropped at track_timeout_s like any other)"},
+      {"blind_range_m", &M::blind_range_m, "m", 0, 100,
+       "a mover predicted horizontally closer than this to the lidar (its surface) cannot be seen"},
+      {"coast_spread_mps", &M::coast_spread_mps, "m/s", 0, 100,
+       "a coasted mover's radius grows this much per second unseen"},
       {"inflation_m", &M::inflation_m, "m", 0.0, 100,
        "added to a mover's measured radius (the lidar sees one face)"},
       {"prediction_horizon_s", &M::prediction_horizon_s, "s", 0.01, 1000,

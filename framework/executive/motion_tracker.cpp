@@ -30,6 +30,7 @@ std::vector<Cluster> clusterPoints(const std::vector<Eigen::Vector3f>& points, c
         .push_back(p);
   }
   std::vector<Cluster> out;
+  const long reach_z = std::max(1L, static_cast<long>(std::floor(config.vertical_link_m * inv + 1e-9)));
   std::unordered_map<std::uint64_t, bool> seen;
   seen.reserve(cells.size());
   for (const auto& [k0, unused] : cells) {
@@ -46,7 +47,7 @@ std::vector<Cluster> clusterPoints(const std::vector<Eigen::Vector3f>& points, c
                  z = static_cast<long>(k & mask) - o;
       for (long dx = -1; dx <= 1; ++dx)
         for (long dy = -1; dy <= 1; ++dy)
-          for (long dz = -1; dz <= 1; ++dz) {
+          for (long dz = -reach_z; dz <= reach_z; ++dz) {
             const std::uint64_t n = key(x + dx, y + dy, z + dz);
             if (cells.count(n) && !seen[n]) {
               seen[n] = true;
@@ -201,18 +202,65 @@ void MotionTracker::update(const PointCloud& scan, const Vec3& sensor) {
       tr.history.emplace_back(t, clusters[j]);
       tracks_.push_back(std::move(tr));
     }
-  tracks_.erase(
-      std::remove_if(tracks_.begin(), tracks_.end(),
-                     [&](const Track& tr) { return t - tr.history.back().first > config_.track_timeout_s; }),
-      tracks_.end());
+  for (std::size_t i = 0; i < track_used.size(); ++i)  // the new tracks were just seen
+    tracks_[i].hidden =
+        !track_used[i] && isMover(tracks_[i]) && hiddenFromLidar(tracks_[i], t, sensor, clusters);
+  last_scan_s_ = t;
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                               [&](const Track& tr) {
+                                 const double unseen = t - tr.history.back().first;
+                                 return unseen > (tr.hidden
+                                                      ? std::max(config_.coast_s, config_.track_timeout_s)
+                                                      : config_.track_timeout_s);
+                               }),
+                tracks_.end());
+}
+
+bool MotionTracker::isMover(const Track& track) const {
+  if (!track.velocity_valid) return false;
+  const double speed = horizontalNorm(track.velocity);
+  if (speed < config_.min_speed_mps || speed > config_.max_speed_mps) return false;
+  const auto& [t0, first] = track.history.front();
+  const auto& [t1, last] = track.history.back();
+  const double travel = horizontalNorm(last.centroid - first.centroid);
+  return travel >= config_.min_travel_ratio * speed * (t1 - t0) - config_.travel_slack_m;
+}
+
+bool MotionTracker::hiddenFromLidar(const Track& track, double t, const Vec3& sensor,
+                                    const std::vector<Cluster>& clusters) const {
+  const auto& [t_last, last] = track.history.back();
+  const Vec3 p = horizontal(last.centroid) + track.velocity * (t - t_last);
+  double r = 0.0;
+  for (const auto& entry : track.history) r = std::max(r, entry.second.radius_m);
+  const Vec3 s = horizontal(sensor);
+  const double d = horizontalNorm(p - s);
+  if (d - r < config_.blind_range_m) return true;
+  // Outside the vertical view: the whole body below its bottom edge (or above its top), seen
+  // from the body's nearest or farthest side, whichever is the body's best chance of showing.
+  const auto elevation = [&](double dz, double towards_view) {
+    return std::atan2(dz, std::max(towards_view, 1e-3)) * 180.0 / M_PI;
+  };
+  const double dz_top = last.z_max - sensor.z(), dz_bottom = last.z_min - sensor.z();
+  if (std::isfinite(dz_top) && elevation(dz_top, dz_top < 0 ? d + r : d - r) < config_.fov_down_deg)
+    return true;
+  if (std::isfinite(dz_bottom) && elevation(dz_bottom, dz_bottom > 0 ? d + r : d - r) > config_.fov_up_deg)
+    return true;
+  // Behind or inside another cluster: one that is no farther and reaches the line of sight.
+  const Vec3 ray = p - s;
+  const double len2 = ray.squaredNorm();
+  for (const Cluster& c : clusters) {
+    const Vec3 q = horizontal(c.centroid);
+    if (horizontalNorm(q - s) > d + r) continue;
+    const double f = len2 > 0.0 ? std::clamp((q - s).dot(ray) / len2, 0.0, 1.0) : 0.0;
+    if (horizontalNorm(q - (s + f * ray)) <= c.radius_m + r) return true;
+  }
+  return false;
 }
 
 std::vector<MovingObstacle> MotionTracker::movers() const {
   std::vector<MovingObstacle> out;
   for (const Track& tr : tracks_) {
-    if (!tr.velocity_valid) continue;
-    const double speed = horizontalNorm(tr.velocity);
-    if (speed < config_.min_speed_mps || speed > config_.max_speed_mps) continue;
+    if (!isMover(tr)) continue;
     MovingObstacle m;
     m.id = tr.id;
     m.stamp_s = tr.history.back().first;
@@ -229,6 +277,9 @@ std::vector<MovingObstacle> MotionTracker::movers() const {
     // The lidar sees one face and a few rings of it: widen it, and heighten it as much (a
     // vehicle planned to pass just over the crate's seen top came down onto it).
     m.radius_m += config_.inflation_m;
+    // Unseen since: where it is grows less certain (the slack in time covers its own line only).
+    m.coasted = m.stamp_s < last_scan_s_;
+    if (m.coasted) m.radius_m += config_.coast_spread_mps * (last_scan_s_ - m.stamp_s);
     m.z_min -= config_.inflation_m;
     m.z_max += config_.inflation_m;
     out.push_back(m);

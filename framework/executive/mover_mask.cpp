@@ -14,6 +14,9 @@ class MaskedQuery final : public ObstacleQuery {
       : base_(std::move(base)) {
     const double res = base_->resolution_m();
     for (const MovingObstacle& m : movers) {
+      // A coasted mover left no points where it is predicted; what is there (the trunk it merged
+      // with) is static and stays.
+      if (m.coasted) continue;
       const Vec3 now = m.centerAt(now_s);
       footprints_.push_back(
           {now - horizontal(m.velocity_mps) * kMoverTrailS, now, m.radius_m, m.z_min - res, m.z_max + res});

@@ -134,5 +134,6 @@ void DroneInterface::publishOdometry(const Odometry& odometry) const {
 // Out of line: the vtable and type_info live in the framework, so a plugin's SimDrone and the
 // mission runner's dynamic_cast agree on one type.
 SimulationTruth::~SimulationTruth() = default;
+std::vector<Vec3> SimulationTruth::moverCentersAt(double) const { return {}; }
 
 }  // namespace mavplan

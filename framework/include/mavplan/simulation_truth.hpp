@@ -39,6 +39,10 @@ class SimulationTruth {
   virtual ~SimulationTruth();
   virtual GroundTruth groundTruth() const = 0;
   virtual WorldSketch worldSketch() const = 0;
+  // The true centres of the moving obstacles (the world file's order) at clock time t_s, past or
+  // future: a simulator's motions are scripted. For scoring the tracker's predictions
+  // (executive/prediction_score.hpp), never for flying. Empty: the backend cannot say.
+  virtual std::vector<Vec3> moverCentersAt(double t_s) const;
 };
 
 }  // namespace mavplan

@@ -376,6 +376,13 @@ WorldSketch SimDrone::worldSketch() const {
   return sketch;
 }
 
+std::vector<Vec3> SimDrone::moverCentersAt(double t_s) const {
+  std::vector<Vec3> centers;  // the world is immutable after construction: no lock
+  for (const MovingObstacle& m : impl_->world.moving_obstacles)
+    centers.push_back(motionPosition(m.motion, t_s));
+  return centers;
+}
+
 VehicleState SimDrone::trueState() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->vehicle.state();

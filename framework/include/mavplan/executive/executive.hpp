@@ -210,6 +210,9 @@ class Executive {
   void setProgressCallback(std::function<void(const Progress&)> callback);
   // Before run(): stream the flight record to `sink` instead of keeping it (FlightRecordSink).
   void setRecordSink(std::shared_ptr<FlightRecordSink> sink);
+  // Before run(): told the tracked movers after every scan (motion.enabled), from the cloud
+  // thread (lock-step: run()'s), so it must be quick and lock its own state.
+  void setMoverObserver(std::function<void(const std::vector<MovingObstacle>&)> observer);
   ExecState state() const;
 
  private:

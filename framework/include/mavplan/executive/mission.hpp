@@ -21,6 +21,7 @@
 //   waypoints: [[0, 0, 2], [50, 0, 2]]   | waypoints: {csv: path.csv}
 #include <mavplan/config.hpp>
 #include <mavplan/executive/executive.hpp>
+#include <mavplan/executive/prediction_score.hpp>
 #include <mavplan/executive/replanner.hpp>
 #include <mavplan/perception/pipeline_config.hpp>
 #include <mavplan/plugin_loader.hpp>
@@ -106,6 +107,7 @@ struct MissionResult {
   std::vector<std::string> warnings;  // what was changed to fly safely, and why
   ExecutiveResult run;
   std::optional<WorldSketch> sketch;
+  std::optional<PredictionScore> prediction;  // a simulator with movers, motion on
 };
 
 MissionResult runMission(const MissionSpec& spec, const MissionOptions& options = {});

@@ -32,7 +32,13 @@ struct MotionConfig {
   double min_height_m = 0.4;          // points below are ground
   double max_range_m = 15.0;          // points further from the sensor are ignored
   double max_cluster_extent_m = 2.0;  // wider clusters (walls, merged trunks) are static
-  int min_cluster_points = 3;         // fewer: noise
+  // Cells of horizontally adjacent columns join one cluster up to this far apart vertically
+  // (centre to centre). A 16-ring lidar's rings are 2 deg apart, 0.35 m on a trunk 10 m away:
+  // with plain 26-connectivity every trunk was split into bands, a track jumping from band to
+  // band, and their jitter made 150-170 trunk tracks "movers" per forest flight (phantoms,
+  // prediction_score.hpp). voxel_m: plain 26-connectivity.
+  double vertical_link_m = 0.9;
+  int min_cluster_points = 3;  // fewer: noise
   // The lidar's vertical field of view (VLP-16: +-15 deg). A cluster reaching within
   // fov_edge_deg of its top (bottom) edge may go on above (below) what the lidar sees: its
   // height is then unbounded that way (a vehicle planned to pass over a pole's seen top, 1.3 m
@@ -48,10 +54,25 @@ struct MotionConfig {
   bool turn_model = true;
   double turn_window_s = 1.5;
   double max_turn_rate_rps = 1.5;
-  double min_track_span_s = 0.3;      // history needed before a velocity is trusted
-  double min_speed_mps = 0.35;        // slower tracks are static (viewpoint wobble of trunks)
-  double max_speed_mps = 6.0;         // faster: a wrong association, ignored
-  double track_timeout_s = 0.6;       // a track unseen this long is dropped
+  double min_track_span_s = 0.3;  // history needed before a velocity is trusted
+  double min_speed_mps = 0.35;    // slower tracks are static (viewpoint wobble of trunks)
+  // A mover has gone somewhere: over its whole history (up to turn_window_s) the centroid moved
+  // at least min_travel_ratio x speed x span - travel_slack_m. A trunk's centroid jitters as the
+  // vehicle passes (its fitted speed 0.4-0.8 m/s over velocity_window_s) but goes nowhere.
+  double min_travel_ratio = 0.5;
+  double travel_slack_m = 0.1;
+  double max_speed_mps = 6.0;    // faster: a wrong association, ignored
+  double track_timeout_s = 0.6;  // a track unseen this long is dropped
+  // ... unless the lidar could not have seen it: a mover whose predicted position is in the
+  // lidar's blind zone (outside its vertical view, or within blind_range_m) or behind or inside
+  // another cluster (an occluding trunk, a trunk it merged with) is kept this long after it was
+  // last seen (at least track_timeout_s), predicted along its motion, its radius growing by
+  // coast_spread_mps. Dropping it
+  // at track_timeout_s forgot a crossing mover that merged with a trunk and then passed under
+  // the vehicle, below the lidar's view, into it (occluded seed 0).
+  double coast_s = 2.0;
+  double blind_range_m = 0.5;         // horizontally closer than this (surface) the lidar sees nothing
+  double coast_spread_mps = 0.3;      // the radius of a coasted mover grows this much per s unseen
   double inflation_m = 0.3;           // added to a mover's radius (lidar sees only one face)
   double prediction_horizon_s = 3.0;  // how far ahead movers are predicted
   // A point at horizontal distance d is reached at t = d / planning_speed_mps at the earliest;
@@ -118,6 +139,7 @@ struct MovingObstacle {
   double z_min = 0.0, z_max = 0.0;
   double stamp_s = 0.0;
   double yaw_rate_rps = 0.0;  // the velocity turns at this rate about +z (CTRV); 0: a straight line
+  bool coasted = false;       // not in the latest scan: predicted from stamp_s (MotionConfig::coast_s)
   // Where the centre is at t_s: along the arc the velocity turns through (horizontal), or the line.
   Vec3 centerAt(double t_s) const;
 };
@@ -138,12 +160,18 @@ class MotionTracker {
     Vec3 velocity = Vec3::Zero();                    // at the last centroid's stamp
     bool velocity_valid = false;
     double yaw_rate = 0.0;
+    bool hidden = false;  // unseen in the latest scan where the lidar could not have seen it
   };
+  bool isMover(const Track& track) const;
+  // Whether the lidar at `sensor` could have missed the track in a scan of `clusters`.
+  bool hiddenFromLidar(const Track& track, double t, const Vec3& sensor,
+                       const std::vector<Cluster>& clusters) const;
   void fitVelocity(Track& track) const;
   void fitTurnRate(Track& track) const;
   MotionConfig config_;
   std::vector<Track> tracks_;
   int next_id_ = 1;
+  double last_scan_s_ = 0.0;
 };
 
 }  // namespace mavplan::executive

@@ -19,7 +19,7 @@ constexpr double kMoverTrailS = 0.4;
 // `map` with every point within a mover's footprint at now_s masked: horizontally within its
 // radius (its inflation, 0.3 m by default, covering the points) of the segment from where it was kMoverTrailS
 // ago to where it is, between its z limits (one voxel wider). A static obstacle touching a mover is masked
-// with it while it touches.
+// with it while it touches. Coasted movers (unseen in the latest scan) mask nothing.
 ObstacleQueryPtr maskMovers(ObstacleQueryPtr map, std::vector<MovingObstacle> movers, double now_s);
 
 }  // namespace mavplan::executive

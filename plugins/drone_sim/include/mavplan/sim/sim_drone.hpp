@@ -74,6 +74,7 @@ class SimDrone final : public DroneInterface, public SimulationTruth {
   SensingLimits sensingLimits() const override;  // the lidar's range and rate, the vehicle's lag
   GroundTruth groundTruth() const override;
   WorldSketch worldSketch() const override;
+  std::vector<Vec3> moverCentersAt(double t_s) const override;  // the scripted motions at t_s
   bool lockStepCapable() const override;  // lock_step set
   void advanceTo(double t_s) override;    // lock-step: simulate up to t_s in the caller's thread
   void start() override;                  // starts the sim thread (once; later calls do nothing)
