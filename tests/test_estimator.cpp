@@ -167,6 +167,37 @@ TEST(TrajectoryEstimatorConflict, OccupiedWindowEndMovesTheGoalAlongThePath) {
   EXPECT_TRUE(world.isFree(u.request->goal, mavplan::RobotBody::sphere(0.6)));
 }
 
+// The goal itself occupied: a failure, unless the map without the movers says it is only a
+// mover standing there, which a timed plan can wait out.
+TEST(TrajectoryEstimatorConflict, AGoalOccupiedOnlyByAMoverStillGetsARequest) {
+  const Path3 route{{0, 0, 2}, {5, 0, 2}};
+  TrajectoryEstimator probe(route, config());
+  probe.update(Vec3(0, 0, 2), nullptr);
+  const Vec3 goal = probe.online().back();
+  ASSERT_NEAR(goal.x(), 5.0, 1e-6);  // the whole route is in the window: no rest to move it along
+  FclWorld static_map, with_mover;
+  for (FclWorld* w : {&static_map, &with_mover}) w->addBox(Vec3(2, 0, 2), Vec3(0.4, 0.4, 4));
+  with_mover.addBox(goal, Vec3(1.0, 1.0, 4));  // the mover on the goal
+  {
+    TrajectoryEstimator est(route, config());
+    const auto u = est.update(Vec3(0, 0, 2), &with_mover);
+    EXPECT_FALSE(u.request);
+    EXPECT_EQ(u.error, "the end of the trajectory is inside an obstacle");
+  }
+  {
+    TrajectoryEstimator est(route, config());
+    const auto u = est.update(Vec3(0, 0, 2), &with_mover, &static_map);
+    ASSERT_TRUE(u.request) << u.error;
+    EXPECT_TRUE(u.error.empty());
+    EXPECT_NEAR((u.request->goal - goal).norm(), 0.0, 1e-9);
+  }
+  {  // a static obstacle on the goal: no map can wait that out
+    TrajectoryEstimator est(route, config());
+    const auto u = est.update(Vec3(0, 0, 2), &with_mover, &with_mover);
+    EXPECT_FALSE(u.request);
+  }
+}
+
 // A vehicle inside the safety margin (not touching) whose T_online leads out of the margin is
 // not in conflict: the path out must cross the margin. Staying inside it beyond margin_exit_m,
 // or touching with the plain body, still is.

@@ -1,5 +1,5 @@
-// How tracks are born, kept and dropped: one cluster per trunk across the lidar's ring gaps, a
-// trunk whose centroid jitters is no mover, and a mover the lidar cannot see is coasted.
+// How tracks are born, kept and dropped: one cluster per trunk across the lidar's ring gaps,
+// and a mover the lidar cannot see is coasted.
 #include <mavplan/executive/motion_tracker.hpp>
 
 #include <gtest/gtest.h>
@@ -50,40 +50,6 @@ TEST(TrackLifecycle, ATrunksRingsSeparatedByGapsAreOneCluster) {
   std::vector<Eigen::Vector3f> apart;
   addRings(apart, Vec3(10, 0, 0), 0.3, 0.8, 2.8, 2.0);
   EXPECT_EQ(clusterPoints(apart, sensor, config()).size(), 2u);
-}
-
-TEST(TrackLifecycle, ATrunkWhoseCentroidJittersIsNoMoverButAWalkerIs) {
-  MotionTracker tracker(config());
-  const Vec3 sensor(0, 0, 2);
-  for (int k = 0; k <= 15; ++k) {
-    const double t = 0.1 * k;
-    PointCloud scan = scanAt(t);
-    // A trunk seen from a passing vehicle: its face slides 0.1 m back and forth with period 1.2 s,
-    // 0.5 m/s at its fastest, going nowhere.
-    addRings(scan.points, Vec3(8, 3, 0) + Vec3(0, 0.1 * std::sin(2 * M_PI * t / 1.2), 0), 0.25, 0.6, 4.0,
-             0.2);
-    addRings(scan.points, Vec3(8, -3, 0) + Vec3(0, 0.6 * t, 0), 0.3, 0.6, 1.8, 0.2);  // a walker at 0.6 m/s
-    tracker.update(scan, sensor);
-  }
-  const auto movers = tracker.movers();
-  ASSERT_EQ(movers.size(), 1u);
-  EXPECT_NEAR(movers[0].velocity_mps.y(), 0.6, 0.05);
-  EXPECT_LT(movers[0].center.y(), 0.0);  // the walker, not the trunk
-  // The test off: the jittering trunk is a mover at times, as it was before.
-  MotionConfig off = config();
-  off.min_travel_ratio = 0.0;
-  off.travel_slack_m = 0.0;
-  MotionTracker loose(off);
-  bool trunk_moved = false;
-  for (int k = 0; k <= 15; ++k) {
-    const double t = 0.1 * k;
-    PointCloud scan = scanAt(t);
-    addRings(scan.points, Vec3(8, 3, 0) + Vec3(0, 0.1 * std::sin(2 * M_PI * t / 1.2), 0), 0.25, 0.6, 4.0,
-             0.2);
-    loose.update(scan, sensor);
-    for (const MovingObstacle& m : loose.movers()) trunk_moved |= m.center.y() > 2.0;
-  }
-  EXPECT_TRUE(trunk_moved);
 }
 
 namespace {

@@ -797,7 +797,12 @@ struct Executive::Impl {
       snapshot = predictMovers(timed_plan ? maskMovers(snapshot, tracked, now) : snapshot, tracked, p, now,
                                config.motion, 0.0, timed_plan);
     const ObstacleQuery* checked = d.may_request || est.replanPending() ? snapshot.get() : nullptr;
-    const EstimatorUpdate update = est.update(p, checked);
+    // Space-time replanning can wait for a mover to leave the goal: the goal is then checked
+    // against the static map alone (trajectory_estimator.hpp).
+    ObstacleQueryPtr goal_map;
+    if (checked && config.motion.enabled && config.motion.space_time != "off" && mapped)
+      goal_map = maskMovers(mapped, tracked, now);
+    const EstimatorUpdate update = est.update(p, checked, goal_map.get());
     if (checked && !update.conflict) replans.conflictGone();
     if (update.request && !update.done && update.error.empty())
       postRequest(update, mapped, snapshot, std::move(tracked), p, odom->velocity_mps, now);

@@ -180,10 +180,6 @@ const SettingTable<MotionConfig>& motionSettings() {
        "fitted turn rates are clamped to this (a faster turn is more likely noise than motion)"},
       {"min_speed_mps", &M::min_speed_mps, "m/s", 0.001, 100,
        "slower tracks are static (the visible face of a trunk wobbles as the vehicle moves)"},
-      {"min_travel_ratio", &M::min_travel_ratio, "", 0, 1,
-       "a mover's centroid must have moved at least this x its speed x its history's span (minus "
-       "travel_slack_m): a trunk jittering as the vehicle passes goes nowhere"},
-      {"travel_slack_m", &M::travel_slack_m, "m", 0, 100, "the centroid jitter allowed by that test"},
       {"max_speed_mps", &M::max_speed_mps, "m/s", 0.01, 1000,
        "faster tracks are wrong associations, ignored"},
       {"track_timeout_s", &M::track_timeout_s, "s", 0.01, 100, "a track unseen this long is dropped"},

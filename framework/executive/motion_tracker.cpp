@@ -219,11 +219,7 @@ void MotionTracker::update(const PointCloud& scan, const Vec3& sensor) {
 bool MotionTracker::isMover(const Track& track) const {
   if (!track.velocity_valid) return false;
   const double speed = horizontalNorm(track.velocity);
-  if (speed < config_.min_speed_mps || speed > config_.max_speed_mps) return false;
-  const auto& [t0, first] = track.history.front();
-  const auto& [t1, last] = track.history.back();
-  const double travel = horizontalNorm(last.centroid - first.centroid);
-  return travel >= config_.min_travel_ratio * speed * (t1 - t0) - config_.travel_slack_m;
+  return speed >= config_.min_speed_mps && speed <= config_.max_speed_mps;
 }
 
 bool MotionTracker::hiddenFromLidar(const Track& track, double t, const Vec3& sensor,

@@ -226,7 +226,8 @@ void TrajectoryEstimator::refill(const Vec3& p_current) {
   }
 }
 
-EstimatorUpdate TrajectoryEstimator::update(const Vec3& p_current, const ObstacleQuery* snapshot) {
+EstimatorUpdate TrajectoryEstimator::update(const Vec3& p_current, const ObstacleQuery* snapshot,
+                                            const ObstacleQuery* goal_map) {
   EstimatorUpdate out;
   if (online_.empty()) refill(p_current);
   while (!online_.empty() && (p_current - online_.front()).norm() < config_.delta_m) {
@@ -273,7 +274,7 @@ EstimatorUpdate TrajectoryEstimator::update(const Vec3& p_current, const Obstacl
     online_.push_back(rest_.front());
     rest_.pop_front();
   }
-  if (!snapshot->isFree(online_.back(), body)) {
+  if (!snapshot->isFree(online_.back(), body) && !(goal_map && goal_map->isFree(online_.back(), body))) {
     out.error = "the end of the trajectory is inside an obstacle";
     return out;
   }

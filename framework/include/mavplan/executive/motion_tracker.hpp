@@ -56,13 +56,8 @@ struct MotionConfig {
   double max_turn_rate_rps = 1.5;
   double min_track_span_s = 0.3;  // history needed before a velocity is trusted
   double min_speed_mps = 0.35;    // slower tracks are static (viewpoint wobble of trunks)
-  // A mover has gone somewhere: over its whole history (up to turn_window_s) the centroid moved
-  // at least min_travel_ratio x speed x span - travel_slack_m. A trunk's centroid jitters as the
-  // vehicle passes (its fitted speed 0.4-0.8 m/s over velocity_window_s) but goes nowhere.
-  double min_travel_ratio = 0.5;
-  double travel_slack_m = 0.1;
-  double max_speed_mps = 6.0;    // faster: a wrong association, ignored
-  double track_timeout_s = 0.6;  // a track unseen this long is dropped
+  double max_speed_mps = 6.0;     // faster: a wrong association, ignored
+  double track_timeout_s = 0.6;   // a track unseen this long is dropped
   // ... unless the lidar could not have seen it: a mover whose predicted position is in the
   // lidar's blind zone (outside its vertical view, or within blind_range_m) or behind or inside
   // another cluster (an occluding trunk, a trunk it merged with) is kept this long after it was

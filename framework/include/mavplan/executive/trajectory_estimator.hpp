@@ -103,7 +103,10 @@ class TrajectoryEstimator {
   double crossTrackError(const Vec3& p, double ahead_m) const;
 
   // One estimator cycle at P_current with the latest map snapshot (may be null: no map yet).
-  EstimatorUpdate update(const Vec3& p_current, const ObstacleQuery* snapshot);
+  // `goal_map` (optional): the map without the movers. A goal blocked in `snapshot` but free in
+  // it is blocked by movers only, which a timed plan can wait out: the request goes ahead
+  // (space_time.hpp) instead of failing with "the end of the trajectory is inside an obstacle".
+  EstimatorUpdate update(const Vec3& p_current, const ObstacleQuery* snapshot, const ObstacleQuery* goal_map = nullptr);
 
   // The planner's answer to request `id` (stale ids are ignored, returning false):
   // `projected` (smoothed, from the request start to its goal) replaces T_online, resampled so
