@@ -344,7 +344,9 @@ MissionResult flyDoorway(const std::string& space_time) {
   spec.executive.motion.space_time = space_time;
   MissionOptions options;
   options.seed = 1;
-  options.speed = kSpeed ? *kSpeed : 2.0;
+  // Lock-step: the same flight however slow the build (a sanitized simulator in real time fell
+  // behind the cart and never met it at the door).
+  options.lock_step = true;
   return runMission(spec, options);
 }
 }  // namespace
