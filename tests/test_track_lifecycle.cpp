@@ -62,8 +62,9 @@ struct LastSeen {
   double radius_m = 0.0;
 };
 LastSeen lastPublished(const Vec3& sensor, double until_s,
-                       const std::function<void(std::vector<Eigen::Vector3f>&, double)>& others) {
-  MotionTracker tracker(config());
+                       const std::function<void(std::vector<Eigen::Vector3f>&, double)>& others,
+                       const MotionConfig& c = config()) {
+  MotionTracker tracker(c);
   LastSeen seen;
   for (int k = 0; k <= static_cast<int>(std::lround(until_s * 10)); ++k) {
     const double t = 0.1 * k;
@@ -102,5 +103,7 @@ TEST(TrackLifecycle, AMoverBelowTheLidarsViewIsCoasted) {
   // coast_s 0: dropped at the timeout like any other.
   MotionConfig c = config();
   c.coast_s = 0.0;
-  EXPECT_NO_THROW(c.validate());
+  const LastSeen dropped = lastPublished(
+      Vec3(0, 0, 6.5), 3.0, [](auto&, double) {}, c);
+  EXPECT_NEAR(dropped.t_s, 1.0 + c.track_timeout_s, 0.11);
 }
