@@ -398,23 +398,32 @@ std::string eventTimes(const std::string& path) {
 // three movers: tracking, prediction, space-time and spatial replans) with one seed, each its
 // own process: the same trajectory.csv byte for byte, the same events at the same times.
 TEST(Fly, ALockStepFlightReplaysFromItsSeedByteForByte) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // A lock-step flight does all of the simulator's work (every scan ray-cast) in one thread:
+  // under TSan-Debug forest_moving took 12 min per flight. The doorway (20 m, a cart) is shorter.
+  const std::string mission = "missions/doorway.yaml";
+  const long min_lines = 100;
+#else
+  const std::string mission = "missions/forest_moving.yaml";
+  const long min_lines = 300;  // 15 Hz over a 40 s flight
+#endif
   std::vector<std::string> out;
   for (const char* run : {"a", "b"}) {
     out.push_back(kDir + "/lock_step_" + run);
     std::filesystem::remove_all(out.back());
-    const mavplan::test::CliRun r =
-        mavplan::test::runCli("fly " + mavplan::test::sourceConfig("missions/forest_moving.yaml") +
-                              " --lock-step --seed 3 --quiet --out " + out.back());
+    const mavplan::test::CliRun r = mavplan::test::runCli(
+        "fly " + mavplan::test::sourceConfig(mission) + " --lock-step --seed 3 --quiet --out " + out.back());
     ASSERT_EQ(r.status, 0) << r.all();
     EXPECT_CONTAINS(fileText(out.back() + "/summary.json"), "\"reached_goal\": true");
   }
   const std::string a = fileText(out[0] + "/trajectory.csv"), b = fileText(out[1] + "/trajectory.csv");
-  EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 300);  // 15 Hz over a 40 s flight
+  EXPECT_GT(std::count(a.begin(), a.end(), '\n'), min_lines);
   EXPECT_TRUE(a == b) << "trajectory.csv differs between two lock-step flights of one seed";
   EXPECT_EQ(eventTimes(out[0] + "/events.csv"), eventTimes(out[1] + "/events.csv"));
   // The simulator knows where its movers go: the tracker's predictions are scored against it.
-  // forest_moving's movers (two crossing the route, a circling pole) are tracked 1 s ahead to
-  // within a few decimetres while their motion is smooth (docs/prediction.md).
+  // The movers (forest_moving: two crossing the route and a circling pole; the doorway: a cart)
+  // are tracked 1 s ahead to within a few decimetres while their motion is smooth
+  // (docs/prediction.md).
   const auto j = nlohmann::json::parse(std::ifstream(out[0] + "/summary.json"));
   ASSERT_TRUE(j.contains("prediction_error_m")) << j.dump(2);
   const auto& p = j["prediction_error_m"];
