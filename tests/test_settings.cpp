@@ -143,3 +143,16 @@ TEST(MissionSettings, ASpaceTimeModeOtherThanItsThreeIsRefusedByName) {
     EXPECT_NO_THROW(c.validate()) << ok;
   }
 }
+
+TEST(MissionSettings, TheTrackersNewKeysRefuseValuesOutOfRangeByName) {
+  const auto refused = [](auto set, const std::string& key) {
+    ExecutiveConfig c;
+    set(c.motion);
+    const std::string message = messageOf<std::invalid_argument>([&] { c.validate(); });
+    EXPECT_NE(message.find(key), std::string::npos) << message;
+  };
+  refused([](MotionConfig& m) { m.vertical_link_m = 0.0; }, "vertical_link_m");
+  refused([](MotionConfig& m) { m.coast_s = -1.0; }, "coast_s");
+  refused([](MotionConfig& m) { m.blind_range_m = std::nan(""); }, "blind_range_m");
+  refused([](MotionConfig& m) { m.coast_spread_mps = -0.1; }, "coast_spread_mps");
+}
