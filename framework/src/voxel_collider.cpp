@@ -16,6 +16,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Grid keys of coordinates beyond this are outside every grid (OctoMap keys span ±2^15 cells).
 constexpr double kKeyLimit = 1e12;
 
+// floor(x) as an integer for |x| < 2^62, inline: std::floor is a libm call unless the target
+// has SSE4.1, and the cell walks take several per query. Callers keep x within kKeyLimit.
+inline std::int64_t floorKey(double x) {
+  const auto t = static_cast<std::int64_t>(x);  // towards zero
+  return t - static_cast<std::int64_t>(x < static_cast<double>(t));
+}
+
 // Bits of one row shifted towards higher x by s (s >= 1), within `n` words.
 void shiftUp(const std::uint64_t* in, std::uint64_t* out, std::int64_t n, std::int64_t s) {
   const std::int64_t words = s >> 6, bits = s & 63;
@@ -156,6 +163,10 @@ void CellBits::resize(std::int64_t x, std::int64_t y, std::int64_t z) {
 struct VoxelCollider::Dilation {
   RobotBody body;
   std::int64_t origin[3] = {0, 0, 0};  // key of cell (0, 0, 0)
+  // The same origin and the grid's size as doubles, for isFree's range test before any integer
+  // conversion (set with the bitmaps).
+  double origin_d[3] = {0.0, 0.0, 0.0};
+  double size_d[3] = {0.0, 0.0, 0.0};
   CellBits maybe, sure;
   // Per cell, the L∞ distance in cells to the nearest "maybe" cell (0 on one, capped at 255);
   // empty for grids above kMaxRadiusCells. A segment walk jumps across such clear cubes.
@@ -253,12 +264,17 @@ std::unique_ptr<VoxelCollider> VoxelCollider::build(const octomap::OcTree& tree)
   return c;
 }
 
-const VoxelCollider::Dilation& VoxelCollider::dilationFor(const RobotBody& body) const {
-  // Lock-free for the first kPublished bodies: planners alternate between the robot and probe
-  // spheres (the trajectory-aware sampler's), so a one-entry cache missed on every other query.
+// Lock-free for the first kPublished bodies: planners alternate between the robot and probe
+// spheres (the trajectory-aware sampler's), so a one-entry cache missed on every other query.
+inline const VoxelCollider::Dilation* VoxelCollider::publishedFor(const RobotBody& body) const {
   const std::size_t published = published_count_.load(std::memory_order_acquire);
   for (std::size_t i = 0; i < published; ++i)
-    if (const Dilation* d = published_[i].load(std::memory_order_relaxed); sameBody(d->body, body)) return *d;
+    if (const Dilation* d = published_[i].load(std::memory_order_relaxed); sameBody(d->body, body)) return d;
+  return nullptr;
+}
+
+const VoxelCollider::Dilation& VoxelCollider::dilationFor(const RobotBody& body) const {
+  if (const Dilation* d = publishedFor(body)) return *d;
   std::lock_guard<std::mutex> lock(dilations_mutex_);
   for (const auto& d : dilations_)
     if (sameBody(d->body, body)) return *d;
@@ -276,6 +292,11 @@ const VoxelCollider::Dilation& VoxelCollider::dilationFor(const RobotBody& body)
                      nz = occupied_.nz + 2 * pad[2];
   d->maybe.resize(nx, ny, nz);
   d->sure.resize(nx, ny, nz);
+  const std::int64_t sizes[3] = {nx, ny, nz};
+  for (int i = 0; i < 3; ++i) {
+    d->origin_d[i] = static_cast<double>(d->origin[i]);
+    d->size_d[i] = static_cast<double>(sizes[i]);
+  }
   const std::int64_t wpr = d->maybe.words_per_row;
   std::vector<std::uint64_t> scratch;
 
@@ -364,14 +385,56 @@ bool VoxelCollider::exactPointHit(const Vec3& p, const RobotBody& body) const {
   const Vec3 reach = reachOf(body, half);
   std::int64_t lo[3], hi[3];
   for (int i = 0; i < 3; ++i) {
-    lo[i] = static_cast<std::int64_t>(std::floor((p[i] - reach[i]) * inv_res_));
-    hi[i] = static_cast<std::int64_t>(std::floor((p[i] + reach[i]) * inv_res_));
+    lo[i] = floorKey((p[i] - reach[i]) * inv_res_);
+    hi[i] = floorKey((p[i] + reach[i]) * inv_res_);
   }
-  if (body.shape == RobotBody::Shape::Sphere)
-    return anyOccupiedIn(lo, hi,
-                         [&](const Vec3& c) { return maps::sphereHitsVoxel(p, body.radius_m, c, half); });
+  if (body.shape == RobotBody::Shape::Sphere) return sphereHitsOccupied(p, body.radius_m, lo, hi);
   const Vec3 hb = 0.5 * body.size_m;
   return anyOccupiedIn(lo, hi, [&](const Vec3& c) { return maps::boxHitsVoxel(p, hb, c, half); });
+}
+
+bool VoxelCollider::sphereHitsOccupied(const Vec3& p, double r, const std::int64_t lo_key[3],
+                                       const std::int64_t hi_key[3]) const {
+  // As anyOccupiedIn with sphereHitsVoxel, but rows (y, z) whose gap to p alone exceeds r are
+  // skipped before their bits are read (the corners of the reach box: about a fifth of its
+  // rows). The skip carries 1e-9 cell² of slack, so it only narrows the search: every
+  // candidate is still decided by the exact sphereHitsVoxel.
+  const double half = 0.5 * res_, r2 = r * r, slack2 = 1e-9 * res_ * res_;
+  std::int64_t lo[3], hi[3];
+  const std::int64_t n[3] = {occupied_.nx, occupied_.ny, occupied_.nz};
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = std::max<std::int64_t>(lo_key[i] - origin_[i], 0);
+    hi[i] = std::min<std::int64_t>(hi_key[i] - origin_[i], n[i] - 1);
+    if (lo[i] > hi[i]) return false;
+  }
+  auto centreOf = [&](std::int64_t k, int axis) {
+    return (static_cast<double>(origin_[axis] + k) + 0.5) * res_;
+  };
+  auto gap = [&](double q, double c) { return std::max(0.0, std::abs(q - c) - half); };
+  const std::int64_t w0 = lo[0] >> 6, w1 = hi[0] >> 6;
+  const std::uint64_t first_mask = ~std::uint64_t{0} << (lo[0] & 63);
+  const std::uint64_t last_mask =
+      (hi[0] & 63) == 63 ? ~std::uint64_t{0} : (std::uint64_t{1} << ((hi[0] & 63) + 1)) - 1;
+  for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
+    const double cz = centreOf(z, 2), gz = gap(p.z(), cz), rz = r2 - gz * gz;
+    if (rz < -slack2) continue;
+    for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+      const double cy = centreOf(y, 1), gy = gap(p.y(), cy);
+      if (rz - gy * gy < -slack2) continue;
+      const std::uint64_t* row = occupied_.words.data() + occupied_.row(y, z);
+      for (std::int64_t w = w0; w <= w1; ++w) {
+        std::uint64_t bits = row[w];
+        if (w == w0) bits &= first_mask;
+        if (w == w1) bits &= last_mask;
+        while (bits != 0) {
+          const std::int64_t x = w * 64 + __builtin_ctzll(bits);
+          bits &= bits - 1;
+          if (maps::sphereHitsVoxel(p, r, Vec3(centreOf(x, 0), cy, cz), half)) return true;
+        }
+      }
+    }
+  }
+  return false;
 }
 
 bool VoxelCollider::exactSegmentHit(const Vec3& a, const Vec3& b, const RobotBody& body) const {
@@ -379,8 +442,8 @@ bool VoxelCollider::exactSegmentHit(const Vec3& a, const Vec3& b, const RobotBod
   const Vec3 reach = reachOf(body, half);
   std::int64_t lo[3], hi[3];
   for (int i = 0; i < 3; ++i) {
-    lo[i] = static_cast<std::int64_t>(std::floor((std::min(a[i], b[i]) - reach[i]) * inv_res_));
-    hi[i] = static_cast<std::int64_t>(std::floor((std::max(a[i], b[i]) + reach[i]) * inv_res_));
+    lo[i] = floorKey((std::min(a[i], b[i]) - reach[i]) * inv_res_);
+    hi[i] = floorKey((std::max(a[i], b[i]) + reach[i]) * inv_res_);
   }
   if (body.shape == RobotBody::Shape::Sphere)
     return anyOccupiedIn(lo, hi,
@@ -537,14 +600,17 @@ BodyOccupancyGrid VoxelCollider::occupancyGrid(const RobotBody& body) const {
 
 bool VoxelCollider::isFree(const Vec3& p, const RobotBody& body) const {
   if (!p.allFinite()) return false;
-  const Dilation& d = dilationFor(body);
-  // Cell coordinates as doubles first: outside the grid is free, checked before the integer
-  // conversion (so a far coordinate never overflows it).
+  const Dilation* found = publishedFor(body);  // inlined: the hot path makes no call
+  const Dilation& d = found ? *found : dilationFor(body);
+  // Cell coordinates relative to the grid, as doubles: outside the grid is free, decided before
+  // the integer conversion (a far coordinate never overflows it), and inside, u >= 0, so
+  // truncation is the floor. Subtracting the origin before the floor, not after, can move a
+  // point within one rounding step of a cell face (< 1e-9 of a cell here) across it: within the
+  // kMargin_m slack of `maybe` and the 1 nm bound of docs/collision.md.
   std::int64_t k[3];
-  const std::int64_t n[3] = {d.maybe.nx, d.maybe.ny, d.maybe.nz};
   for (int i = 0; i < 3; ++i) {
-    const double u = std::floor(p[i] * inv_res_) - static_cast<double>(d.origin[i]);
-    if (!(u >= 0.0 && u < static_cast<double>(n[i]))) return true;  // no centre here reaches a voxel
+    const double u = p[i] * inv_res_ - d.origin_d[i];
+    if (!(u >= 0.0 && u < d.size_d[i])) return true;  // no centre here reaches a voxel
     k[i] = static_cast<std::int64_t>(u);
   }
   // maybe and sure share one layout: one word index for both.
@@ -566,7 +632,7 @@ bool VoxelCollider::isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody&
     std::int64_t k[3];
     bool inside = true;
     for (int i = 0; i < 3 && inside; ++i) {
-      k[i] = static_cast<std::int64_t>(std::floor(a[i] * inv_res_)) - d.origin[i];
+      k[i] = floorKey(a[i] * inv_res_) - d.origin[i];
       inside = k[i] >= 0 && k[i] < n[i];
     }
     if (inside) {
@@ -615,7 +681,7 @@ bool VoxelCollider::isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody&
   auto start = [&](double t) {  // (re)starts the walk at parameter t
     for (int i = 0; i < 3; ++i) {
       const double u = u0[i] + t * du[i];
-      cell[i] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(u)), 0, n[i] - 1);
+      cell[i] = std::clamp<std::int64_t>(floorKey(u), 0, n[i] - 1);
       if (du[i] > 0.0) {
         step[i] = 1;
         t_delta[i] = 1.0 / du[i];

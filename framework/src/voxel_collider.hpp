@@ -90,10 +90,13 @@ class VoxelCollider {
  private:
   VoxelCollider() = default;
   const Dilation& dilationFor(const RobotBody& body) const;
+  const Dilation* publishedFor(const RobotBody& body) const;  // lock-free; null if not published
   // Exact tests against every occupied voxel whose centre key lies in [lo, hi] (clipped).
   template <class Hit>
   bool anyOccupiedIn(const std::int64_t lo[3], const std::int64_t hi[3], const Hit& hit) const;
   bool exactPointHit(const Vec3& p, const RobotBody& body) const;
+  bool sphereHitsOccupied(const Vec3& p, double r, const std::int64_t lo_key[3],
+                          const std::int64_t hi_key[3]) const;
   bool exactSegmentHit(const Vec3& a, const Vec3& b, const RobotBody& body) const;
 
   double res_ = 0.1, inv_res_ = 10.0;
