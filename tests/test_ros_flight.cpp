@@ -185,11 +185,16 @@ TEST(RosFlight, ForestMovingOverRosReachesTheGoalWithCommandsAt15Hz) {
   ASSERT_TRUE(master.waitUp()) << "roscore did not come up";
   const std::string dir = outDir("forest_moving");
   Child sim = simNode(dir);
+  // The command probe (mavplan_ros command-probe): the stream received in a process of its own.
+  Child probe({std::string(MAVPLAN_BINARY_DIR) + "/bin/mavplan_ros", "command-probe", "--out", dir},
+              dir + "/command_probe.log");
   CommandListener listener;
   const auto fly = runCli(flyArgs(dir));
   EXPECT_EQ(sim.stop(10.0), 0);
+  EXPECT_EQ(probe.stop(10.0), 0);
   const nlohmann::json summary = readJson(dir + "/fly/summary.json");
   const nlohmann::json truth = readJson(dir + "/sim_summary.json");
+  const nlohmann::json probed = readJson(dir + "/command_probe.json");
   ASSERT_TRUE(summary.is_object()) << fly.all();
   ASSERT_TRUE(truth.is_object()) << "no sim_summary.json";
   EXPECT_TRUE(fly.status == 0 || (!kOutcomeChecked && fly.status == 1)) << fly.all();  // 1: a contact
@@ -215,6 +220,13 @@ TEST(RosFlight, ForestMovingOverRosReachesTheGoalWithCommandsAt15Hz) {
             << deviation_ms[deviation_ms.size() * 99 / 100] << "|replan latency p99 ms "
             << summary["replan_latency_ms"]["p99"] << "\n";
   EXPECT_NEAR(rate_hz, 15.0, 1.0);
+  // The probe saw the same stream: every command the listener saw (it may have started a
+  // moment earlier or later), at the same rate, with the jitter figures written.
+  ASSERT_TRUE(probed.is_object()) << "no command_probe.json";
+  EXPECT_NEAR(probed["commands_received"].get<double>(), static_cast<double>(t.size()), 5.0)
+      << probed.dump(2);
+  EXPECT_NEAR(probed["command_rate_hz"].get<double>(), 15.0, 1.0) << probed.dump(2);
+  EXPECT_TRUE(probed["command_interval_deviation_ms"]["p99"].is_number()) << probed.dump(2);
   // The visualisation topics (viz_rate_hz 2 for a ~50 s flight): paths, replans and the map.
   if (!kOutcomeChecked) return;
   std::lock_guard<std::mutex> lock(listener.mutex);

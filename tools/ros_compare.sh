@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # In process vs over ROS (docs/ros.md, issue 14): forest_moving on the same seeds, once with the
 # in-process SimDrone at real time and once across a roscore (tools/ros_demo.sh), then one
-# table of replan latency, cloud-to-map latency, command rate and jitter, and CPU per process.
+# table of replan latency, cloud-to-map latency, command rate and jitter (in process; over ROS as
+# the sim node receives it and as the separate command probe does), and CPU per process.
 # Usage: tools/ros_compare.sh [OUT] [SEED...]   (default runs/ros_compare-<time>, seeds 1-5)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,10 +33,11 @@ rows = []
 for s in seeds:
     a, b = load(f'{out}/inproc_{s}/summary.json'), load(f'{out}/ros_{s}/fly/summary.json')
     truth = load(f'{out}/ros_{s}/sim_summary.json')
+    probe = load(f'{out}/ros_{s}/command_probe.json') or {}
     if not a or not b or not truth:
         rows.append(f'| {s} | missing output | | | | | | | | |'); continue
     rate_a, jit_a = jitter_inproc(f'{out}/inproc_{s}')
-    rows.append('| {} | {} / {} | {} / {} | {:.2f} / {:.2f} | {:.2f} / {:.2f} | {:.1f} / {:.1f} | {:.2f} / {:.2f} | {:.2f} / {:.2f} | {:.1f} / {:.1f} + {:.1f} |'.format(
+    rows.append('| {} | {} / {} | {} / {} | {:.2f} / {:.2f} | {:.2f} / {:.2f} | {:.1f} / {:.1f} | {:.2f} / {:.2f} | {:.2f} / {:.2f} / {:.2f} | {:.1f} / {:.1f} + {:.1f} |'.format(
         s, 'goal' if a['reached_goal'] else 'NO', 'goal' if b['reached_goal'] else 'NO',
         a['collisions'], truth['collisions'],
         a['replan_latency_ms']['p50'], b['replan_latency_ms']['p50'],
@@ -43,8 +45,9 @@ for s in seeds:
         a['cloud_to_map_ms']['p50'], b['cloud_to_map_ms']['p50'],
         rate_a, truth.get('command_rate_hz', float('nan')),
         jit_a, truth.get('command_interval_deviation_ms', {}).get('p99', float('nan')),
+        probe.get('command_interval_deviation_ms', {}).get('p99', float('nan')),
         a['process_cpu_s'], b['process_cpu_s'], truth.get('cpu_s', float('nan'))))
-table = ['| seed | goal (in / ROS) | collisions | replan p50 ms | replan p99 ms | cloud→map p50 ms | command Hz | interval deviation p99 ms | CPU s (in / ROS fly + sim node) |',
+table = ['| seed | goal (in / ROS) | collisions | replan p50 ms | replan p99 ms | cloud→map p50 ms | command Hz | interval deviation p99 ms (in process / sim node / probe) | CPU s (in / ROS fly + sim node) |',
          '|---|---|---|---:|---:|---:|---:|---:|---:|'] + rows
 open(f'{out}/compare.md', 'w').write('\n'.join(table) + '\n')
 print('\n'.join(table))

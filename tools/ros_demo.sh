@@ -24,6 +24,10 @@ trap cleanup EXIT
 setsid /usr/bin/python3 /usr/bin/roscore -p "$port" >"$out/roscore.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do /usr/bin/python3 /usr/bin/rostopic list >/dev/null 2>&1 && break; sleep 0.3; done
+# The command stream as a vehicle-side node receives it, in a process of its own (docs/ros.md,
+# "Measurements"): OUT/command_probe.json.
+setsid build/bin/mavplan_ros command-probe --out "$out" >"$out/command_probe.log" 2>&1 &
+pids+=($!)
 speed=${SPEED:-1}
 # Sim time is the master's parameter, read by each node as it starts: set before any starts.
 if [ "$speed" != 1 ]; then /usr/bin/python3 /usr/bin/rosparam set /use_sim_time true; fi

@@ -59,7 +59,7 @@ add_custom_target(mavplan_dji_srv DEPENDS ${MAVPLAN_DJI_HEADERS})
 add_library(mavplan_dji_srv_headers INTERFACE)  # who links it must also add_dependencies(... mavplan_dji_srv)
 target_include_directories(mavplan_dji_srv_headers SYSTEM INTERFACE ${MAVPLAN_DJI_GEN})
 
-add_executable(mavplan_ros tool/main.cpp tool/sim_node.cpp tool/replay.cpp tool/dji_bridge.cpp)
+add_executable(mavplan_ros tool/main.cpp tool/sim_node.cpp tool/replay.cpp tool/dji_bridge.cpp tool/command_probe.cpp)
 target_link_libraries(mavplan_ros PRIVATE mavplan_ros_common mavplan_sim mavplan_perception mavplan_bench
   mavplan_rosbag mavplan_dji_srv_headers CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(mavplan_ros PRIVATE ${PROJECT_SOURCE_DIR}/framework/bench)

@@ -2,6 +2,8 @@
 //   mavplan_ros sim-node WORLD.yaml          the built-in simulator as a ROS node
 //   mavplan_ros replay BAG --cloud-topic T   perception + a map backend over a bag's clouds
 //   mavplan_ros dji-bridge                   DJI Onboard-SDK-ROS 3.8 <-> RosDrone's dji preset
+//   mavplan_ros command-probe                the command stream's rate and jitter, received apart
+#include "command_probe.hpp"
 #include "dji_bridge.hpp"
 #include "replay.hpp"
 #include "sim_node.hpp"
@@ -71,6 +73,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 120.0));
   bridge->add_option("--duration", dji.duration_s, "end after this many wall seconds (0: on a signal)")
       ->check(CLI::NonNegativeNumber);
+  mavplan::ros1::CommandProbeOptions probe;
+  CLI::App* pr = app.add_subcommand(
+      "command-probe", "Receive the command topic in a process of its own: its rate and interval jitter");
+  pr->add_option("--topic", probe.topic, "geometry_msgs/TwistStamped command topic");
+  pr->add_option("--out", probe.out, "write command_probe.json and command_probe.csv here");
+  pr->add_option("--duration", probe.duration_s, "end after this many wall seconds (0: on a signal)")
+      ->check(CLI::NonNegativeNumber);
+  pr->add_option("--rt-priority", probe.rt_priority,
+                 "SCHED_FIFO priority of the receiving threads (0: normal; needs root or CAP_SYS_NICE)")
+      ->check(CLI::Range(0, 99));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -82,6 +94,7 @@ int main(int argc, char** argv) {
     if (*node) return mavplan::ros1::runSimNode(sim);
     if (*rp) return mavplan::ros1::runReplay(replay);
     if (*bridge) return mavplan::ros1::runDjiBridge(dji);
+    if (*pr) return mavplan::ros1::runCommandProbe(probe);
   } catch (const std::exception& e) {
     std::cerr << "mavplan_ros: error: " << e.what() << "\n";
     return 2;
