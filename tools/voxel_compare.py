@@ -4,7 +4,7 @@ same voxels, and the textbook OMPL setup, on the same problems, over several rou
 
   tools/voxel_compare.py ROUND_DIR [ROUND_DIR ...] > table.md
 
-Each ROUND_DIR holds grid/results.csv and fcl/results.csv (`mavplan bench`), textbook.csv
+Each ROUND_DIR holds grid/results.csv and, when present, fcl/results.csv (`mavplan bench`), textbook.csv
 (`mavplan_textbook_ompl`, warm in one process) and, when present, textbook_process.csv (the
 same with --process-per-run, a fresh process per run as `mavplan bench` does), run one after
 another in the same hour. Per round: times are medians
@@ -55,7 +55,8 @@ def main():
     for d in sys.argv[1:]:
         rounds.append({
             "grid": summary(rows(d + "/grid/results.csv"), "smoothed_length_m"),
-            "fcl": summary(rows(d + "/fcl/results.csv"), "smoothed_length_m"),
+            "fcl": (summary(rows(d + "/fcl/results.csv"), "smoothed_length_m")
+                    if os.path.exists(d + "/fcl/results.csv") else {}),
             "book": summary(rows(d + "/textbook.csv"), "length_m"),
             "fresh": (summary(rows(d + "/textbook_process.csv"), "length_m")
                       if os.path.exists(d + "/textbook_process.csv") else {}),

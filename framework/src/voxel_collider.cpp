@@ -623,7 +623,8 @@ bool VoxelCollider::isFree(const Vec3& p, const RobotBody& body) const {
 
 bool VoxelCollider::isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const {
   if (!a.allFinite() || !b.allFinite()) return false;
-  const Dilation& d = dilationFor(body);
+  const Dilation* found = publishedFor(body);  // inlined, as in isFree
+  const Dilation& d = found ? *found : dilationFor(body);
   const std::int64_t n[3] = {d.maybe.nx, d.maybe.ny, d.maybe.nz};
   // Short segments (most of a planner's rewiring checks) by one lookup: from a in a sure cell
   // the segment is blocked; if b lies within the clear cube round a's cell, so does the whole

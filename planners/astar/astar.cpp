@@ -225,7 +225,7 @@ class LatticeSearch {
         edge_checks_(edge_checks) {
     if (lattice.nodes() <= kDenseNodeLimit) {
       const auto count = static_cast<std::size_t>(lattice.nodes());
-      dense_.reset(static_cast<Node*>(std::calloc(count, sizeof(Node))));
+      dense_.reset(static_cast<Node*>(std::malloc(count * sizeof(Node))));
       if (!dense_) throw std::bad_alloc();
       dense_initialised_.assign((count + 63) / 64, 0);
     }
@@ -340,10 +340,12 @@ class LatticeSearch {
   }
 
  private:
-  // Dense storage comes from calloc and each node is initialised on first use, so a search
-  // touches only the memory pages of the nodes it reaches: value-initialising the whole
-  // lattice (16 MB at 100^3) page-faulted every page on every solve, which cost 20x the
-  // search itself in a fresh process (each benchmark run is one).
+  // Dense storage comes from malloc, uninitialised, and each node is initialised on first use
+  // (the bitmap), so a search touches only the memory pages of the nodes it reaches:
+  // value-initialising the whole lattice (16 MB at 100^3) page-faulted every page on every
+  // solve, which cost 20x the search itself in a fresh process (each benchmark run is one).
+  // Not calloc: when the block comes from memory the process already has (a heap that keeps
+  // its pages), calloc zeroes all of it, 16 ms at 10^6 nodes, for nodes never reached.
   Node& node(std::uint64_t i) {
     if (!dense_) return sparse_[i];
     std::uint64_t& word = dense_initialised_[i >> 6];

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -43,6 +44,16 @@ double maxRssMb() {
 // stream, so runs stay reproducible from their seed.
 constexpr double kWarmUpLimitS = 0.5;
 
+// What the warm-up faulted in must stay for the timed solve, as in a process that keeps
+// planning: by default glibc gives the top of the heap back to the kernel when the warm-up's
+// planner is destroyed (above 128 KB free) and serves large blocks by fresh mmaps, so the timed
+// solve faulted the same pages in again. On a VM a fault costs microseconds (8 µs per 4 KB page
+// measured on the bench machine, 2026-12-22): A* in a fresh process ran 3.5x its warm time.
+void keepHeapPages() {
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);   // never trim the heap's top
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // blocks up to 32 MB (glibc's maximum) from the heap
+}
+
 }  // namespace
 
 RunRecord executeRun(const BenchSpec& spec, const RunSpec& run) {
@@ -63,6 +74,7 @@ RunRecord executeRun(const BenchSpec& spec, const RunSpec& run) {
   validateQuery(problem);
   rec.planner_type = registry.planner(rec.planner).type;
 
+  keepHeapPages();
   auto si = makeSpaceInformation(problem.world.bounds, problem.world.obstacles, problem.robot);
   const PlanningContext context = makePlanningContext(problem);
   {

@@ -16,6 +16,7 @@
 // --process-per-run each timed run is instead a child process forked after loading, which
 // solves once untimed and then once timed: the way `mavplan bench` runs (a fresh process per
 // run, one warm-up solve), so the two can be compared that way too.
+#include <malloc.h>
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 #include <ompl/base/DiscreteMotionValidator.h>
@@ -347,6 +348,9 @@ Run solveInChild(const Problem& p, const std::string& planner, double limit) {
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     close(fds[0]);
+    // As `mavplan bench-run` does (framework/bench/planning/run.cpp): the warm-up's pages stay.
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
     solve(p, planner, limit);
     const Run r = solve(p, planner, limit);
     const double out[3] = {r.solved ? 1.0 : 0.0, r.time_s, r.length};
