@@ -350,16 +350,22 @@ const VoxelCollider::Dilation& VoxelCollider::dilationFor(const RobotBody& body)
   return *dilations_.back();
 }
 
-template <class Hit>
-bool VoxelCollider::anyOccupiedIn(const std::int64_t lo_key[3], const std::int64_t hi_key[3],
-                                  const Hit& hit) const {
-  std::int64_t lo[3], hi[3];
+bool VoxelCollider::clipToGrid(const std::int64_t lo_key[3], const std::int64_t hi_key[3], std::int64_t lo[3],
+                               std::int64_t hi[3]) const {
   const std::int64_t n[3] = {occupied_.nx, occupied_.ny, occupied_.nz};
   for (int i = 0; i < 3; ++i) {
     lo[i] = std::max<std::int64_t>(lo_key[i] - origin_[i], 0);
     hi[i] = std::min<std::int64_t>(hi_key[i] - origin_[i], n[i] - 1);
     if (lo[i] > hi[i]) return false;
   }
+  return true;
+}
+
+template <class Hit>
+bool VoxelCollider::anyOccupiedIn(const std::int64_t lo_key[3], const std::int64_t hi_key[3],
+                                  const Hit& hit) const {
+  std::int64_t lo[3], hi[3];
+  if (!clipToGrid(lo_key, hi_key, lo, hi)) return false;
   for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
     for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
       const std::uint64_t* row = occupied_.words.data() + occupied_.row(y, z);
@@ -401,12 +407,7 @@ bool VoxelCollider::sphereHitsOccupied(const Vec3& p, double r, const std::int64
   // candidate is still decided by the exact sphereHitsVoxel.
   const double half = 0.5 * res_, r2 = r * r, slack2 = 1e-9 * res_ * res_;
   std::int64_t lo[3], hi[3];
-  const std::int64_t n[3] = {occupied_.nx, occupied_.ny, occupied_.nz};
-  for (int i = 0; i < 3; ++i) {
-    lo[i] = std::max<std::int64_t>(lo_key[i] - origin_[i], 0);
-    hi[i] = std::min<std::int64_t>(hi_key[i] - origin_[i], n[i] - 1);
-    if (lo[i] > hi[i]) return false;
-  }
+  if (!clipToGrid(lo_key, hi_key, lo, hi)) return false;
   auto centreOf = [&](std::int64_t k, int axis) {
     return (static_cast<double>(origin_[axis] + k) + 0.5) * res_;
   };

@@ -91,6 +91,9 @@ class VoxelCollider {
   VoxelCollider() = default;
   const Dilation& dilationFor(const RobotBody& body) const;
   const Dilation* publishedFor(const RobotBody& body) const;  // lock-free; null if not published
+  // The key box [lo_key, hi_key] as cells of `occupied_`, clipped to it; false when empty.
+  bool clipToGrid(const std::int64_t lo_key[3], const std::int64_t hi_key[3], std::int64_t lo[3],
+                  std::int64_t hi[3]) const;
   // Exact tests against every occupied voxel whose centre key lies in [lo, hi] (clipped).
   template <class Hit>
   bool anyOccupiedIn(const std::int64_t lo[3], const std::int64_t hi[3], const Hit& hit) const;
