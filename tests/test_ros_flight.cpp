@@ -346,6 +346,29 @@ TEST(RosFlight, AMalformedSimNodeOptionIsAClearErrorBeforeAnyMaster) {
   }
 }
 
+TEST(RosFlight, TheCommandProbeWithoutAMasterOrWithABadOptionIsAClearError) {
+  const std::string uri = "http://127.0.0.1:" + std::to_string(mavplan::test::freePort());
+  ::setenv("ROS_MASTER_URI", uri.c_str(), 1);
+  const std::string dir = outDir("command_probe_errors");
+  const std::string exe = std::string(MAVPLAN_BINARY_DIR) + "/bin/mavplan_ros";
+  auto run = [&](std::vector<std::string> argv) {
+    Child probe(argv, dir + "/probe.log");
+    const int status = probe.wait(30.0);
+    std::ifstream log(dir + "/probe.log");
+    return std::make_pair(status, std::string((std::istreambuf_iterator<char>(log)), {}));
+  };
+  // No master: exit 2 naming ROS_MASTER_URI, and no JSON left behind.
+  const auto [status, text] = run({exe, "command-probe", "--out", dir});
+  EXPECT_EQ(status, 2) << text;
+  EXPECT_NE(text.find("ROS_MASTER_URI=" + uri), std::string::npos) << text;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/command_probe.json"));
+  // A bad option is refused by name before any master is looked for.
+  const auto [bad_status, bad_text] = run({exe, "command-probe", "--rt-priority", "200"});
+  EXPECT_EQ(bad_status, 2) << bad_text;
+  EXPECT_NE(bad_text.find("--rt-priority"), std::string::npos) << bad_text;
+  EXPECT_EQ(bad_text.find("ROS_MASTER_URI"), std::string::npos) << bad_text;
+}
+
 double rateHz(const std::vector<double>& t) { return (t.size() - 1) / (t.back() - t.front()); }
 
 TEST(RosFlight, AtTwiceRealTimeOnSimTimeTheFlightKeepsItsRatesInSimulatedSeconds) {
