@@ -26,6 +26,7 @@ add_library(mavplan_framework SHARED
   src/sampler_usage.cpp
   src/svg.cpp
   src/voxel_collider.cpp
+  src/voxel_feature_transform.cpp
   src/voxel_export.cpp
   src/world.cpp
   src/world_generator.cpp

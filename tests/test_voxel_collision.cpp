@@ -2,16 +2,21 @@
 // oracle (one box per voxel, dense sampling along segments) and against FCL's OcTree checks on
 // the same voxels (VoxelCollision::Fcl, the previous backend).
 #include "analytic_world.hpp"
+#include "framework/src/voxel_collider.hpp"
+#include "framework/src/voxel_feature_transform.hpp"
 
 #include <mavplan/world.hpp>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace mavplan {
@@ -274,6 +279,75 @@ TEST(VoxelCollision, DistancesAgreeWithTheOracleAndWithFcl) {
   (void)t.grid->nearestObstacle(Vec3(std::nan(""), 0, 0));
 }
 
+// The feature transform against brute force on random grids, sparse and dense, of odd sizes:
+// each cell's feature is occupied and exactly as near (in squared centre distance) as the
+// nearest occupied cell.
+TEST(VoxelCollision, FeatureTransformIsExact) {
+  std::mt19937 rng(5);
+  for (const double density : {0.002, 0.03, 0.4}) {
+    detail::CellBits grid;
+    grid.resize(23, 17, 11);
+    std::bernoulli_distribution occupied(density);
+    std::vector<std::array<std::int64_t, 3>> cells;
+    for (std::int64_t z = 0; z < grid.nz; ++z)
+      for (std::int64_t y = 0; y < grid.ny; ++y)
+        for (std::int64_t x = 0; x < grid.nx; ++x)
+          if (occupied(rng)) {
+            grid.set(x, y, z);
+            cells.push_back({x, y, z});
+          }
+    ASSERT_FALSE(cells.empty());
+    const std::vector<std::int32_t> feature = detail::nearestOccupiedCells(grid);
+    ASSERT_EQ(feature.size(), static_cast<std::size_t>(grid.nx * grid.ny * grid.nz));
+    for (std::int64_t z = 0; z < grid.nz; ++z)
+      for (std::int64_t y = 0; y < grid.ny; ++y)
+        for (std::int64_t x = 0; x < grid.nx; ++x) {
+          std::int64_t best = std::numeric_limits<std::int64_t>::max();
+          for (const auto& c : cells)
+            best =
+                std::min(best, (c[0] - x) * (c[0] - x) + (c[1] - y) * (c[1] - y) + (c[2] - z) * (c[2] - z));
+          const std::int32_t f = feature[static_cast<std::size_t>((z * grid.ny + y) * grid.nx + x)];
+          ASSERT_GE(f, 0);
+          const std::int64_t fx = f % grid.nx, fy = (f / grid.nx) % grid.ny, fz = f / (grid.nx * grid.ny);
+          ASSERT_TRUE(grid.get(fx, fy, fz));
+          ASSERT_EQ((fx - x) * (fx - x) + (fy - y) * (fy - y) + (fz - z) * (fz - z), best)
+              << "cell " << x << " " << y << " " << z << ", density " << density;
+        }
+  }
+  detail::CellBits empty;
+  empty.resize(4, 3, 2);
+  for (const std::int32_t f : detail::nearestOccupiedCells(empty)) EXPECT_EQ(f, -1);
+}
+
+// roughNearestObstacle: a point on a voxel, within the stated slack of the nearest, from the
+// distance field inside the voxels' box; the exact answer when the slack is below the field's
+// bound or the point lies outside that box.
+TEST(VoxelCollision, RoughNearestObstacleIsWithinItsSlack) {
+  std::mt19937 rng(29);
+  const VoxelTwin t(voxelScene(rng));
+  const double slack = detail::VoxelCollider::kFieldSlack * kRes;
+  int near = 0, exact = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p = randomPoint(rng, -1.0, 6.0);
+    const auto nearest = t.grid->nearestObstacle(p);
+    const auto rough = t.grid->roughNearestObstacle(p, slack);
+    ASSERT_TRUE(nearest && rough);
+    ASSERT_GE(rough->distance_m, nearest->distance_m - 1e-9) << p.transpose();
+    ASSERT_LE(rough->distance_m, nearest->distance_m + slack) << p.transpose();
+    EXPECT_NEAR((rough->point - p).norm(), rough->distance_m, 1e-9);
+    EXPECT_LE(t.truth.pointDistance(rough->point), 1e-9) << "the point lies on a voxel";
+    if (nearest->distance_m == 0.0) EXPECT_EQ(rough->distance_m, 0.0) << "inside a voxel";
+    near += rough->distance_m > nearest->distance_m + 1e-9;
+    const auto tight = t.grid->roughNearestObstacle(p, 0.9 * slack);
+    ASSERT_TRUE(tight.has_value());
+    exact += tight->distance_m == nearest->distance_m;
+  }
+  EXPECT_GT(near, 10) << "the field answered, not the exact search (it is mostly exact too)";
+  EXPECT_EQ(exact, 3000) << "below the field's bound the answer is exact";
+  EXPECT_FALSE(FclWorld(kRes).roughNearestObstacle(Vec3::Zero(), 1.0).has_value()) << "empty world";
+  (void)t.grid->roughNearestObstacle(Vec3(std::nan(""), 0, 0), slack);  // no crash
+}
+
 // Points and segments kilometres away from the voxels, and non-finite ones.
 TEST(VoxelCollision, QueriesFarAwayAndNonFinite) {
   FclWorld world(kRes);
@@ -302,8 +376,8 @@ TEST(VoxelCollision, PrimitivesBesideVoxels) {
   EXPECT_TRUE(world.isSegmentFree(Vec3(1.5, 0, 0), Vec3(2.5, 0, 0), ball));
 }
 
-// Several threads, two bodies each, racing the lazy build of the grid and of both dilations
-// (run under MAVPLAN_SANITIZE=thread too): every answer equals the serial one.
+// Several threads, two bodies each, racing the lazy build of the grid, of both dilations and of
+// the distance field (run under MAVPLAN_SANITIZE=thread too): every answer equals the serial one.
 TEST(VoxelCollision, ConcurrentQueriesWithSeveralBodies) {
   std::mt19937 rng(17);
   const auto points = voxelScene(rng);
@@ -316,19 +390,23 @@ TEST(VoxelCollision, ConcurrentQueriesWithSeveralBodies) {
     from.push_back(randomPoint(rng));
     to.push_back(randomPoint(rng));
   }
-  std::vector<char> expected(from.size());
-  for (std::size_t i = 0; i < from.size(); ++i) {
+  // Every third query also asks for a rough nearest obstacle (racing the distance field's build).
+  const double slack = 3.0 * kRes;
+  auto answer = [&](const FclWorld& world, std::size_t i) {
     const RobotBody& body = bodies[i % 2];
-    expected[i] = serial.isFree(from[i], body) && serial.isSegmentFree(from[i], to[i], body);
-  }
-  std::vector<std::vector<char>> got(4, std::vector<char>(from.size()));
+    const bool free = world.isFree(from[i], body) && world.isSegmentFree(from[i], to[i], body);
+    const double rough = i % 3 == 0 ? world.roughNearestObstacle(from[i], slack)->distance_m : 0.0;
+    return std::make_pair(free, rough);
+  };
+  std::vector<std::pair<bool, double>> expected(from.size());
+  for (std::size_t i = 0; i < from.size(); ++i) expected[i] = answer(serial, i);
+  std::vector<std::vector<std::pair<bool, double>>> got(4, std::vector<std::pair<bool, double>>(from.size()));
   std::vector<std::thread> threads;
   for (std::size_t k = 0; k < got.size(); ++k)
     threads.emplace_back([&, k] {
       for (std::size_t n = 0; n < from.size(); ++n) {
         const std::size_t i = (n + 101 * k) % from.size();  // each thread starts elsewhere
-        const RobotBody& body = bodies[i % 2];
-        got[k][i] = shared.isFree(from[i], body) && shared.isSegmentFree(from[i], to[i], body);
+        got[k][i] = answer(shared, i);
       }
     });
   for (auto& t : threads) t.join();

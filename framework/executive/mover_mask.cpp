@@ -49,6 +49,9 @@ class MaskedQuery final : public ObstacleQuery {
   std::optional<NearestObstacle> nearestObstacle(const Vec3& p) const override {
     return base_->nearestObstacle(p);
   }
+  std::optional<NearestObstacle> roughNearestObstacle(const Vec3& p, double slack_m) const override {
+    return base_->roughNearestObstacle(p, slack_m);
+  }
   std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const override {
     std::vector<Vec3> out = base_->obstaclesWithin(center, radius_m);
     out.erase(std::remove_if(out.begin(), out.end(), [&](const Vec3& q) { return masked(q); }), out.end());

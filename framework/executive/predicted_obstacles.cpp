@@ -86,14 +86,10 @@ class PredictedQuery final : public ObstacleQuery {
     return std::min(base_->clearance(p, body), moverGap(p, body.boundingRadius()));
   }
   std::optional<NearestObstacle> nearestObstacle(const Vec3& p) const override {
-    std::optional<NearestObstacle> best = base_->nearestObstacle(p);
-    for (const MovingObstacle& m : movers_) {
-      const auto point = closestMoverPoint(m, p);
-      if (!point) continue;
-      const double d = (*point - p).norm();
-      if (!best || d < best->distance_m) best = NearestObstacle{*point, d};
-    }
-    return best;
+    return withMovers(p, base_->nearestObstacle(p));
+  }
+  std::optional<NearestObstacle> roughNearestObstacle(const Vec3& p, double slack_m) const override {
+    return withMovers(p, base_->roughNearestObstacle(p, slack_m));
   }
   std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const override {
     std::vector<Vec3> out = base_->obstaclesWithin(center, radius_m);
@@ -106,6 +102,16 @@ class PredictedQuery final : public ObstacleQuery {
   double resolution_m() const override { return base_->resolution_m(); }
 
  private:
+  // `best` (the map's answer), or the closest point of a predicted mover if nearer.
+  std::optional<NearestObstacle> withMovers(const Vec3& p, std::optional<NearestObstacle> best) const {
+    for (const MovingObstacle& m : movers_) {
+      const auto point = closestMoverPoint(m, p);
+      if (!point) continue;
+      const double d = (*point - p).norm();
+      if (!best || d < best->distance_m) best = NearestObstacle{*point, d};
+    }
+    return best;
+  }
   // Pieces a segment is timed in: at 1.5 m/s a piece takes ~0.17 s, well inside the slack.
   static constexpr double kPieceM = 0.25;
   // The piece a-b comes (horizontally) within m's radius + reach_m of where m is while the

@@ -81,6 +81,19 @@ class VoxelCollider {
   };
   std::optional<Distance> distanceTo(const Vec3& p, const Vec3& half) const;
 
+  // The voxel given by the feature transform (the occupied cell whose centre is nearest to the
+  // centre of p's cell; built on first use): its gap to the point p is at most kFieldSlack
+  // voxels more than the nearest voxel's, since |p - cell centre| <= √3/2 voxel and a box is
+  // within √3/2 voxel of its centre (docs/collision.md). Depth is 0. Nullopt when p lies outside
+  // the occupied cells' box grown by kFieldPad cells, or that box exceeds kMaxFieldCells: the
+  // caller asks distanceTo.
+  static constexpr double kFieldSlack = 2.6;  // voxels, 3√3/2 rounded up
+  // Cells of field beyond the voxels' box on each side: covers points up to a trigger ball (a
+  // metre: 10 voxels of 0.1 m) from a voxel, where the trajectory-aware sampler asks.
+  static constexpr std::int64_t kFieldPad = 12;
+  static constexpr std::int64_t kMaxFieldCells = std::int64_t{1} << 24;  // 64 MB of field
+  std::optional<Distance> roughDistanceTo(const Vec3& p) const;
+
   double resolution() const { return res_; }
   std::size_t occupiedCount() const { return occupied_count_; }
 
@@ -115,6 +128,10 @@ class VoxelCollider {
   mutable std::vector<std::unique_ptr<Dilation>> dilations_;
   mutable std::array<std::atomic<const Dilation*>, kPublished> published_{};
   mutable std::atomic<std::size_t> published_count_{0};
+
+  // The feature transform of `occupied_`, built once by the first roughDistanceTo.
+  mutable std::once_flag field_once_;
+  mutable std::vector<std::int32_t> field_;
 };
 
 }  // namespace mavplan::detail

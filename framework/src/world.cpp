@@ -296,6 +296,21 @@ struct FclWorld::Impl {
     return best;
   }
 
+  // The nearest voxel within slack_m by the colliders' feature transforms, when they answer for
+  // every obstacle and slack_m covers each one's bound; nullopt: ask gridDistance or FCL.
+  std::optional<detail::VoxelCollider::Distance> gridRoughDistance(const Vec3& p, double slack_m) const {
+    broadphase();
+    if (colliders.empty() || check_count != 0) return std::nullopt;
+    std::optional<detail::VoxelCollider::Distance> best;
+    for (const auto& c : colliders) {
+      if (!(slack_m >= detail::VoxelCollider::kFieldSlack * c->resolution())) return std::nullopt;
+      const auto d = c->roughDistanceTo(p);
+      if (!d) return std::nullopt;
+      if (!best || d->gap < best->gap) best = d;
+    }
+    return best;
+  }
+
   // The broadphase of the obstacles the colliders do not answer (after broadphase()).
   const fcl::DynamicAABBTreeCollisionManagerd& checkBroadphase() const {
     broadphase();
@@ -530,6 +545,12 @@ std::optional<NearestObstacle> FclWorld::nearestObstacle(const Vec3& position) c
   if (d.distance == kInfinity) return std::nullopt;
   if (d.distance <= 0.0) return NearestObstacle{position, 0.0};  // inside an obstacle
   return NearestObstacle{d.obstacle_point, (d.obstacle_point - position).norm()};
+}
+
+std::optional<NearestObstacle> FclWorld::roughNearestObstacle(const Vec3& position, double slack_m) const {
+  if (const auto d = impl_->gridRoughDistance(position, slack_m))
+    return d->gap == 0.0 ? NearestObstacle{position, 0.0} : NearestObstacle{d->closest, d->gap};
+  return nearestObstacle(position);
 }
 
 std::vector<Vec3> FclWorld::obstaclesWithin(const Vec3& center, double radius_m) const {

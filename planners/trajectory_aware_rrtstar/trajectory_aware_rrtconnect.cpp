@@ -15,8 +15,7 @@ TrajectoryAwareRRTConnect::TrajectoryAwareRRTConnect(const ompl::base::SpaceInfo
 void TrajectoryAwareRRTConnect::setup() {
   RRTConnect::setup();
   if (!context_.obstacles) return;
-  context_.obstacles->prepare(RobotBody::sphere(settings_.trigger_distance_m));
-  context_.obstacles->prepare(RobotBody::sphere(settings_.fail_safe_distance_m));
+  prepareTrajectoryAwareQueries(*context_.obstacles, settings_, context_.start);
 }
 
 void TrajectoryAwareRRTConnect::clear() {

@@ -24,8 +24,7 @@ std::uint64_t TrajectoryAwareRRTstar::refinedSamples() const {
 void TrajectoryAwareRRTstar::setup() {
   RRTstar::setup();
   if (!context_.obstacles) return;
-  context_.obstacles->prepare(RobotBody::sphere(settings_.trigger_distance_m));
-  context_.obstacles->prepare(RobotBody::sphere(settings_.fail_safe_distance_m));
+  prepareTrajectoryAwareQueries(*context_.obstacles, settings_, context_.start);
 }
 
 void TrajectoryAwareRRTstar::clear() {

@@ -3,7 +3,10 @@
 #include <mavplan/geometry.hpp>
 #include <mavplan/ompl_collision.hpp>
 
+#include <ompl/util/RandomNumbers.h>
+
 #include <cmath>
+#include <limits>
 
 namespace mavplan {
 
@@ -19,6 +22,9 @@ TrajectoryAwareSampler::TrajectoryAwareSampler(const ompl::base::StateSpace* spa
       trajectory_(std::move(trajectory)),
       bounds_(bounds),
       settings_(settings),
+      candidate_state_(
+          static_cast<std::uint64_t>(ompl::RNG().uniformInt(0, std::numeric_limits<int>::max())) *
+          0x9e3779b97f4a7c15ull),
       refined_(refined_counter ? std::move(refined_counter)
                                : std::make_shared<std::atomic<std::uint64_t>>(0)) {}
 
@@ -39,14 +45,34 @@ void declareTrajectoryAwareParams(ompl::base::ParamSet& params, TrajectoryAwareS
   count("points_per_attempt", s.points_per_attempt, "1:1:1000");
   count("attempts", s.attempts, "0:1:10");
   real("fail_safe_distance_m", s.fail_safe_distance_m, "0.:0.1:100.");
+  real("obstacle_slack_m", s.obstacle_slack_m, "0.:0.1:10.");
+}
+
+void prepareTrajectoryAwareQueries(const ObstacleQuery& obstacles, const TrajectoryAwareSettings& settings,
+                                   const Vec3& near) {
+  obstacles.prepare(RobotBody::sphere(settings.trigger_distance_m));
+  obstacles.prepare(RobotBody::sphere(settings.fail_safe_distance_m));
+  obstacles.roughNearestObstacle(near, settings.obstacle_slack_m);  // the first call builds a field
+}
+
+double TrajectoryAwareSampler::uniformSigned() {
+  std::uint64_t z = (candidate_state_ += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-52 - 1.0;  // 53 bits over [-1, 1)
 }
 
 Vec3 TrajectoryAwareSampler::randomInBall(const Vec3& center, double radius) {
-  // Uniform in the ball: a Gaussian direction and a radius ~ U^(1/3).
-  Vec3 dir(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
-  const double n = dir.norm();
-  if (n == 0.0) return center;
-  return center + dir / n * (radius * std::cbrt(rng_.uniform01()));
+  // Uniform in the ball by rejection from its cube: 6/π ≈ 1.9 draws of three uniforms on
+  // average, a fifth of the cost of a Gaussian direction and a cube-root radius with OMPL's RNG
+  // (candidates are most of the refinement's time). Bounded: after 64 misses in a row
+  // (p ≈ 1e-20) the centre.
+  for (int draw = 0; draw < 64; ++draw) {
+    const Vec3 u(uniformSigned(), uniformSigned(), uniformSigned());
+    if (u.squaredNorm() <= 1.0) return center + radius * u;
+  }
+  return center;
 }
 
 void TrajectoryAwareSampler::sampleUniform(ompl::base::State* state) {
@@ -56,8 +82,11 @@ void TrajectoryAwareSampler::sampleUniform(ompl::base::State* state) {
   // A collision query against a ball of the trigger radius is several times cheaper than a
   // distance query, and far from obstacles (most samples) it settles the question alone.
   if (obstacles_->isFree(sample, RobotBody::sphere(settings_.trigger_distance_m))) return;
-  const auto obstacle = obstacles_->nearestObstacle(sample);
-  if (!obstacle || obstacle->distance_m > settings_.trigger_distance_m) return;
+  // Any obstacle point within the slack of the nearest places the ball as well (the ball is
+  // metres wide); the distance test allows the same slack, so a backend whose ball query is
+  // exact (the voxel grid's) refines exactly the samples it did with the nearest point.
+  const auto obstacle = obstacles_->roughNearestObstacle(sample, settings_.obstacle_slack_m);
+  if (!obstacle || obstacle->distance_m > settings_.trigger_distance_m + settings_.obstacle_slack_m) return;
 
   const Vec3 center = closestPointOnPath(trajectory_, obstacle->point);
   double radius = settings_.ball_radius_m;

@@ -1,5 +1,6 @@
-// mavplan_collision_bench: isFree and 1 m isSegmentFree on one world, the voxel grid collider
-// against FCL's OcTree checks on the same voxels, side by side in one process (Google Benchmark).
+// mavplan_collision_bench: isFree, 1 m isSegmentFree and nearest-obstacle queries on one world,
+// the voxel grid collider against FCL's OcTree checks on the same voxels, side by side in one
+// process (Google Benchmark); and the one-off build of the grid's distance field.
 //   mavplan_collision_bench PROBLEM.yaml [--benchmark_repetitions=5 ...]
 // The queries are 4,096 fixed random points / 1 m segments inside the world bounds (seed 1);
 // each benchmark cycles through them, so the figure is the mean over free and blocked queries.
@@ -44,6 +45,32 @@ void queries(benchmark::State& state, VoxelCollision mode, RobotBody body, bool 
   state.counters["free_fraction"] = static_cast<double>(free) / static_cast<double>(state.iterations());
 }
 
+// nearestObstacle (exact), or roughNearestObstacle within the distance field's bound.
+void nearest(benchmark::State& state, VoxelCollision mode, bool rough) {
+  const Fixture& f = fixture();
+  const FclWorld& world = mode == VoxelCollision::Grid ? *f.grid.obstacles : *f.fcl.obstacles;
+  const double slack = 2.6 * world.resolution_m();
+  (void)world.roughNearestObstacle(f.points[0], slack);  // builds the field outside the loop
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto n =
+        rough ? world.roughNearestObstacle(f.points[i], slack) : world.nearestObstacle(f.points[i]);
+    benchmark::DoNotOptimize(n);
+    i = (i + 1) & 4095;
+  }
+}
+
+// The first roughNearestObstacle on a freshly loaded world: the feature transform's build.
+void fieldBuild(benchmark::State& state, const std::string& problem_file) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    const LoadedWorld world = loadProblem(problem_file).world;
+    world.obstacles->isFree(fixture().points[0], RobotBody::sphere(0.0));  // the grid, not the field
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(world.obstacles->roughNearestObstacle(fixture().points[0], 1.0));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,6 +109,16 @@ int main(int argc, char** argv) {
                                       (mode == VoxelCollision::Grid ? "/grid" : "/fcl"))
                                          .c_str(),
                                      queries, mode, body, segments);
+  for (const bool rough : {false, true})
+    for (const VoxelCollision mode : {VoxelCollision::Grid, VoxelCollision::Fcl})
+      if (!(rough && mode == VoxelCollision::Fcl))  // FCL keeps no field
+        benchmark::RegisterBenchmark(((rough ? "roughNearestObstacle/" : "nearestObstacle/") +
+                                      std::string(mode == VoxelCollision::Grid ? "grid" : "fcl"))
+                                         .c_str(),
+                                     nearest, mode, rough);
+  benchmark::RegisterBenchmark("distanceFieldBuild/grid", fieldBuild, std::string(argv[1]))
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(3);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

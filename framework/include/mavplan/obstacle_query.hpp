@@ -67,6 +67,15 @@ class ObstacleQuery {
   // The obstacle point closest to `position`, or nullopt when there are no obstacles.
   virtual std::optional<NearestObstacle> nearestObstacle(const Vec3& position) const = 0;
 
+  // An obstacle point at most `slack_m` farther from `position` than the closest one (nullopt
+  // when there are no obstacles), for callers that need a nearby obstacle, not the nearest:
+  // backends with a distance field answer in O(1) (the voxel worlds, for slack_m of 2.6 voxels
+  // or more). The default is the exact answer, which satisfies any slack.
+  virtual std::optional<NearestObstacle> roughNearestObstacle(const Vec3& position,
+                                                              double /*slack_m*/) const {
+    return nearestObstacle(position);
+  }
+
   // One representative point per obstacle element within `radius_m` of `center` (a voxel
   // centre for voxel maps, the closest point of each primitive for primitive worlds).
   virtual std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const = 0;

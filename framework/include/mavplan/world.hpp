@@ -62,6 +62,9 @@ class FclWorld : public ObstacleQuery {
   bool isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const override;
   double clearance(const Vec3& position, const RobotBody& body) const override;
   std::optional<NearestObstacle> nearestObstacle(const Vec3& position) const override;
+  // From the grid colliders' feature transform when they answer for every obstacle and
+  // slack_m covers their bound; else the exact answer.
+  std::optional<NearestObstacle> roughNearestObstacle(const Vec3& position, double slack_m) const override;
   std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const override;
   double resolution_m() const override;
   void prepare(const RobotBody& body) const override;
