@@ -91,6 +91,19 @@ TEST(Registry, WrongTypeAndOutOfRangeParameterValues) {
   EXPECT_CONTAINS(msg, "unknown value 'maybe'");
 }
 
+// lexical_cast takes "nan" and "inf", and a NaN is never outside a range: both are refused for
+// every numeric OMPL parameter, ranged or not.
+TEST(Registry, NonFiniteParameterValuesAreRefused) {
+  for (const char* value : {"nan", "NaN", "-nan", "inf", "-inf", "infinity"}) {
+    for (const char* key : {"goal_bias", "range"}) {
+      const std::string msg = registryError(
+          "non_finite.yaml", std::string("planners:\n  rrt: {type: ompl::geometric::RRT, params: {") + key +
+                                 ": " + value + "}}\n");
+      EXPECT_CONTAINS(msg, std::string(key) + ": expected a finite number, got '" + value + "'");
+    }
+  }
+}
+
 TEST(Registry, UnknownTypeListsKnownTypes) {
   const std::string msg = registryError("bad_type.yaml", "planners:\n  x: {type: ompl::geometric::RRTstr}\n");
   EXPECT_CONTAINS(msg, "bad_type.yaml:2:");

@@ -12,6 +12,7 @@
 
 #include <dlfcn.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -24,6 +25,15 @@ namespace {
 
 // OMPL range suggestions: "min:step:max" or "min:max" for numbers, "a,b,c" for choices.
 std::string checkRangeSuggestion(const std::string& suggestion, const std::string& value) {
+  // OMPL parses numbers with lexical_cast, which takes "nan" and "inf": no planner parameter
+  // means anything by them (a NaN range is never "out of range" either), so they are refused
+  // whether or not the parameter declares a range.
+  {
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (!value.empty() && *end == '\0' && !std::isfinite(v))
+      return "expected a finite number, got '" + value + "'";
+  }
   if (suggestion.empty()) return "";
   std::vector<std::string> parts;
   const char sep = suggestion.find(':') != std::string::npos ? ':' : ',';
