@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(mavplan VERSION 0.1.0 LANGUAGES CXX)
 
 # Plugin ABI version: see framework/include/mavplan/version.hpp.in for when to bump it.
-set(MAVPLAN_PLUGIN_ABI_VERSION 3)
+set(MAVPLAN_PLUGIN_ABI_VERSION 4)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -2,6 +2,7 @@
 // samples stay inside the ellipsoid and the bounds, are uniform, the long axis points from start
 // to goal, the fallbacks and the vehicle sphere fire when they should, and real planners draw
 // from it. The sampler's RNG is OMPL's (unseeded here), so statistical checks use +-5 sigma.
+#include <mavplan/fast_random.hpp>
 #include <mavplan/planning.hpp>
 #include <mavplan/plugin_loader.hpp>
 #include <mavplan/registry.hpp>
@@ -321,4 +322,31 @@ TEST(EllipsoidSampler, RealPlannersDrawFromItAndStayInsideTheEllipsoid) {
     const auto check = truth.checkPath(r.waypoints, problem.robot);
     EXPECT_TRUE(check.free) << id << ": " << check.describe();
   }
+}
+
+// The samplers' fast stream (mavplan/fast_random.hpp): the ranges it promises, uniform in the
+// unit ball (the share within radius k is k³), and one seed, one stream.
+TEST(FastRandom, RangesBallAndSeed) {
+  FastRandom a(12345), b(12345), c(54321);
+  int equal = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const double u = a.uniform01(), v = b.uniform01(), w = c.uniform01();
+    ASSERT_EQ(u, v);
+    equal += u == w;
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    const double s = a.uniformSigned();
+    b.uniformSigned();
+    ASSERT_GE(s, -1.0);
+    ASSERT_LT(s, 1.0);
+  }
+  EXPECT_LT(equal, 2) << "another seed, another stream";
+  std::vector<Vec3> ball;
+  for (int i = 0; i < 40000; ++i) ball.push_back(a.inUnitBall());
+  for (const Vec3& p : ball) ASSERT_LE(p.squaredNorm(), 1.0);
+  for (double k : {0.5, 0.8}) {
+    const double p = k * k * k;
+    EXPECT_NEAR(share(ball, [&](const Vec3& x) { return x.norm() <= k; }), p, tol(p, ball.size())) << k;
+  }
+  EXPECT_NEAR(share(ball, [](const Vec3& x) { return x.x() > 0; }), 0.5, tol(0.5, ball.size()));
 }

@@ -182,6 +182,14 @@ TEST(SpeedProfile, TheTimedConflictCheckPassesTheScheduleTheRadialCheckBlocks) {
   // Arrival at distance / planning speed meets the mover at the crossing ...
   const auto radial = predictMovers(base, {m}, kLine[0], 0.0, c);
   EXPECT_FALSE(radial->isSegmentFree(kLine[0], kLine[1], body));
+  // obstacleNear sees the predicted mover as isFree does (the empty map answers exactly).
+  int near = 0;
+  for (double f = 0.0; f <= 1.0; f += 0.01) {
+    const Vec3 q = kLine[0] + f * (kLine[1] - kLine[0]);
+    ASSERT_EQ(radial->obstacleNear(q, kBodyR, 0.3), !radial->isFree(q, body)) << f;
+    near += !radial->isFree(q, body);
+  }
+  EXPECT_GT(near, 0);
   // ... the schedule gets there after it has passed.
   const auto timed = predictMovers(base, {m}, kLine[0], 0.0, c, 0.0, profile);
   EXPECT_TRUE(timed->isSegmentFree(kLine[0], kLine[1], body));
@@ -235,6 +243,9 @@ TEST(MoverMask, TheMoversOwnPointsAreFreedAndEverythingElseStays) {
   EXPECT_FALSE(map->isSegmentFree(Vec3(3, 0, 2), Vec3(6, 0, 2), body));
   EXPECT_TRUE(masked->isSegmentFree(Vec3(3, 0, 2), Vec3(6, 0, 2), body));
   EXPECT_TRUE(masked->isFree(Vec3(4.6, 0, 2), body));
+  EXPECT_TRUE(map->obstacleNear(Vec3(4.6, 0, 2), kBodyR, 0.3));
+  EXPECT_FALSE(masked->obstacleNear(Vec3(4.6, 0, 2), kBodyR, 0.3)) << "masked as isFree masks it";
+  EXPECT_TRUE(masked->obstacleNear(Vec3(8, 0.2, 2), kBodyR, 0.3)) << "the trunk stays";
   EXPECT_FALSE(masked->isSegmentFree(Vec3(6, 0, 2), Vec3(9, 0, 2), body));  // the trunk stays
   EXPECT_FALSE(masked->isFree(Vec3(8, 0.2, 2), body));
   EXPECT_EQ(masked->obstaclesWithin(Vec3(6, 0, 2), 3.0).size(), 1u);

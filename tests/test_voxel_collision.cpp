@@ -105,6 +105,28 @@ TEST(VoxelCollision, PointChecksAgreeWithTheOracleAndWithFcl) {
   EXPECT_GT(decided_hit, 500);
 }
 
+// Spheres of several voxels (the trajectory-aware sampler's trigger and fail-safe balls):
+// points near contact, where the grid's band falls back to the exact search over the voxels in
+// reach (sphereHitsOccupied), decided as the oracle decides them on both sides.
+TEST(VoxelCollision, LargeSpheresNearContactAgreeWithTheOracle) {
+  std::mt19937 rng(17);
+  const VoxelTwin t(voxelScene(rng));
+  for (const double r : {0.31, 0.55, 1.0, 1.23}) {
+    const RobotBody body = RobotBody::sphere(r);
+    int near_free = 0, near_hit = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Vec3 p = randomPoint(rng, -1.0, 6.0);
+      const double c = t.truth.clearance(p, body);
+      if (std::abs(c) < 1e-9 || std::abs(c) > 0.25) continue;  // touching, or far from contact
+      ASSERT_EQ(t.grid->isFree(p, body), c > 0.0)
+          << "r " << r << " at " << p.transpose() << " clearance " << c;
+      (c > 0.0 ? near_free : near_hit)++;
+    }
+    EXPECT_GT(near_free, 300) << r;
+    EXPECT_GT(near_hit, 300) << r;
+  }
+}
+
 // The grid's segment checks are exact for both bodies: nothing that sampling sees collide is
 // called free, and everything clear by more than the sampling step is called free (FCL's box
 // sweep is only conservative within a margin; the grid has none).
@@ -348,6 +370,33 @@ TEST(VoxelCollision, RoughNearestObstacleIsWithinItsSlack) {
   (void)t.grid->roughNearestObstacle(Vec3(std::nan(""), 0, 0), slack);  // no crash
 }
 
+// obstacleNear: true whenever a voxel lies within the distance, false whenever none lies within
+// the distance plus the slack (one bit of the ball's dilation for a slack of kBandSlack voxels);
+// exact below that slack, and for NaN never "nothing near".
+TEST(VoxelCollision, ObstacleNearHoldsItsSlack) {
+  std::mt19937 rng(31);
+  const VoxelTwin t(voxelScene(rng));
+  const double slack = detail::VoxelCollider::kBandSlack * kRes;
+  for (const double d : {0.3, 0.5, 1.0}) {
+    const RobotBody ball = RobotBody::sphere(d);
+    int loose = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const Vec3 p = randomPoint(rng, -1.5, 6.5);
+      const double c = t.truth.clearance(p, ball);  // the nearest voxel's distance minus d
+      const bool near = t.grid->obstacleNear(p, d, slack);
+      if (c < -1e-9) ASSERT_TRUE(near) << "d " << d << " at " << p.transpose() << " clearance " << c;
+      if (c > slack + 1e-9) ASSERT_FALSE(near) << "d " << d << " at " << p.transpose() << " clearance " << c;
+      loose += near && c > 1e-9;
+      if (std::abs(c) > 1e-9)
+        ASSERT_EQ(t.grid->obstacleNear(p, d, 0.9 * slack), c < 0.0) << "exact below the slack, d " << d;
+    }
+    EXPECT_GT(loose, 10) << "the dilation's bit answered at borders, d " << d;
+  }
+  EXPECT_FALSE(FclWorld(kRes).obstacleNear(Vec3::Zero(), 1.0, 1.0)) << "empty world";
+  EXPECT_TRUE(t.grid->obstacleNear(Vec3(std::nan(""), 0, 0), 1.0, slack));
+  EXPECT_FALSE(t.grid->obstacleNear(Vec3(1e6, 0, 0), 1.0, slack)) << "far outside the grid";
+}
+
 // Points and segments kilometres away from the voxels, and non-finite ones.
 TEST(VoxelCollision, QueriesFarAwayAndNonFinite) {
   FclWorld world(kRes);
@@ -390,11 +439,13 @@ TEST(VoxelCollision, ConcurrentQueriesWithSeveralBodies) {
     from.push_back(randomPoint(rng));
     to.push_back(randomPoint(rng));
   }
-  // Every third query also asks for a rough nearest obstacle (racing the distance field's build).
+  // Every third query also asks for a rough nearest obstacle (racing the distance field's build),
+  // and every fifth whether a 0.7 m ball is near one (racing that ball's dilation).
   const double slack = 3.0 * kRes;
   auto answer = [&](const FclWorld& world, std::size_t i) {
     const RobotBody& body = bodies[i % 2];
-    const bool free = world.isFree(from[i], body) && world.isSegmentFree(from[i], to[i], body);
+    bool free = world.isFree(from[i], body) && world.isSegmentFree(from[i], to[i], body);
+    if (i % 5 == 0) free = free != world.obstacleNear(from[i], 0.7, slack);
     const double rough = i % 3 == 0 ? world.roughNearestObstacle(from[i], slack)->distance_m : 0.0;
     return std::make_pair(free, rough);
   };

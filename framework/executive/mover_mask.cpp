@@ -52,6 +52,11 @@ class MaskedQuery final : public ObstacleQuery {
   std::optional<NearestObstacle> roughNearestObstacle(const Vec3& p, double slack_m) const override {
     return base_->roughNearestObstacle(p, slack_m);
   }
+  // Masking only frees: where the map has nothing near, neither has the mask; elsewhere the
+  // exact test (which applies the mask).
+  bool obstacleNear(const Vec3& p, double distance_m, double slack_m) const override {
+    return base_->obstacleNear(p, distance_m, slack_m) && !isFree(p, RobotBody::sphere(distance_m));
+  }
   std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const override {
     std::vector<Vec3> out = base_->obstaclesWithin(center, radius_m);
     out.erase(std::remove_if(out.begin(), out.end(), [&](const Vec3& q) { return masked(q); }), out.end());

@@ -91,6 +91,10 @@ class PredictedQuery final : public ObstacleQuery {
   std::optional<NearestObstacle> roughNearestObstacle(const Vec3& p, double slack_m) const override {
     return withMovers(p, base_->roughNearestObstacle(p, slack_m));
   }
+  // The map's rough answer, or a predicted mover within distance_m (exactly, as isFree).
+  bool obstacleNear(const Vec3& p, double distance_m, double slack_m) const override {
+    return base_->obstacleNear(p, distance_m, slack_m) || moverGap(p, distance_m) <= 0.0;
+  }
   std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const override {
     std::vector<Vec3> out = base_->obstaclesWithin(center, radius_m);
     for (const MovingObstacle& m : movers_) {

@@ -151,15 +151,20 @@ PipelineResult CloudPipeline::process(const PointCloud& sensor_frame, const Pose
     }
   } else {
     for (const Eigen::Vector3f& p : in) {
-      if (!p.allFinite()) {
+      // One test passes the usual point: a finite r2 at or beyond the minimum range implies
+      // finite coordinates (a NaN or an infinity makes r2 NaN or +inf). The rest are sorted out
+      // after it, as before: non-finite, then self hits; a finite point whose r2 overflows is
+      // kept here and dropped by the keep radius.
+      const float r2 = p.squaredNorm();
+      if (r2 >= min_range2 && r2 <= std::numeric_limits<float>::max()) {
+        keep(p);
+      } else if (!p.allFinite()) {
         ++result.nonfinite_dropped;
-        continue;
-      }
-      if (p.squaredNorm() < min_range2) {
+      } else if (r2 < min_range2) {
         ++result.min_range_dropped;
-        continue;
+      } else {
+        keep(p);
       }
-      keep(p);
     }
   }
   result.timings.transform_ms = msSince(t);

@@ -622,6 +622,19 @@ bool VoxelCollider::isFree(const Vec3& p, const RobotBody& body) const {
   return !exactPointHit(p, body);
 }
 
+bool VoxelCollider::cellClear(const Vec3& p, const RobotBody& body) const {
+  if (!p.allFinite()) return false;
+  const Dilation* found = publishedFor(body);
+  const Dilation& d = found ? *found : dilationFor(body);
+  std::int64_t k[3];
+  for (int i = 0; i < 3; ++i) {  // as isFree
+    const double u = p[i] * inv_res_ - d.origin_d[i];
+    if (!(u >= 0.0 && u < d.size_d[i])) return true;
+    k[i] = static_cast<std::int64_t>(u);
+  }
+  return !d.maybe.get(k[0], k[1], k[2]);
+}
+
 bool VoxelCollider::isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const {
   if (!a.allFinite() || !b.allFinite()) return false;
   const Dilation* found = publishedFor(body);  // inlined, as in isFree

@@ -61,6 +61,13 @@ class VoxelCollider {
   static std::unique_ptr<VoxelCollider> build(const octomap::OcTree& tree);
 
   bool isFree(const Vec3& p, const RobotBody& body) const;
+  // True when p's cell of `body`'s dilation is clear (not "maybe"): then no centre in the cell
+  // puts the body on a voxel, and otherwise some centre within the cell's diagonal (√3 voxels)
+  // does. Outside the grid: clear. Non-finite p: not clear.
+  bool cellClear(const Vec3& p, const RobotBody& body) const;
+  // The slack (in voxels) within which cellClear answers a sphere's isFree: the cell's diagonal
+  // plus kMargin_m and rounding, rounded up.
+  static constexpr double kBandSlack = 1.75;
   bool isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const;
   // Builds the dilation for `body` now (the first query would otherwise pay for it).
   void prepare(const RobotBody& body) const { dilationFor(body); }

@@ -509,6 +509,20 @@ bool FclWorld::isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body
   return impl_->boxSweepFree(a, b, body.size_m, spacing);
 }
 
+bool FclWorld::obstacleNear(const Vec3& position, double distance_m, double slack_m) const {
+  const RobotBody ball = RobotBody::sphere(distance_m);
+  if (!position.allFinite()) return true;  // as isFree: a NaN is never called clear
+  impl_->broadphase();
+  if (impl_->colliders.empty() || impl_->check_count != 0) return !isFree(position, ball);
+  for (const auto& c : impl_->colliders)
+    if (!(slack_m >= detail::VoxelCollider::kBandSlack * c->resolution())) return !isFree(position, ball);
+  // A cell that is not clear has a voxel within distance_m + the cell's diagonal of any point
+  // in it: within the slack.
+  for (const auto& c : impl_->colliders)
+    if (!c->cellClear(position, ball)) return true;
+  return false;
+}
+
 double FclWorld::clearance(const Vec3& position, const RobotBody& body) const {
   if (body.shape == RobotBody::Shape::Box) {
     if (const auto d = impl_->gridDistance(position, 0.5 * body.size_m))

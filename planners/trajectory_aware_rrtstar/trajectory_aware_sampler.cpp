@@ -22,9 +22,7 @@ TrajectoryAwareSampler::TrajectoryAwareSampler(const ompl::base::StateSpace* spa
       trajectory_(std::move(trajectory)),
       bounds_(bounds),
       settings_(settings),
-      candidate_state_(
-          static_cast<std::uint64_t>(ompl::RNG().uniformInt(0, std::numeric_limits<int>::max())) *
-          0x9e3779b97f4a7c15ull),
+      candidates_(FastRandom::seededFrom(rng_)),
       refined_(refined_counter ? std::move(refined_counter)
                                : std::make_shared<std::atomic<std::uint64_t>>(0)) {}
 
@@ -55,33 +53,16 @@ void prepareTrajectoryAwareQueries(const ObstacleQuery& obstacles, const Traject
   obstacles.roughNearestObstacle(near, settings.obstacle_slack_m);  // the first call builds a field
 }
 
-double TrajectoryAwareSampler::uniformSigned() {
-  std::uint64_t z = (candidate_state_ += 0x9e3779b97f4a7c15ull);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * 0x1.0p-52 - 1.0;  // 53 bits over [-1, 1)
-}
-
-Vec3 TrajectoryAwareSampler::randomInBall(const Vec3& center, double radius) {
-  // Uniform in the ball by rejection from its cube: 6/π ≈ 1.9 draws of three uniforms on
-  // average, a fifth of the cost of a Gaussian direction and a cube-root radius with OMPL's RNG
-  // (candidates are most of the refinement's time). Bounded: after 64 misses in a row
-  // (p ≈ 1e-20) the centre.
-  for (int draw = 0; draw < 64; ++draw) {
-    const Vec3 u(uniformSigned(), uniformSigned(), uniformSigned());
-    if (u.squaredNorm() <= 1.0) return center + radius * u;
-  }
-  return center;
-}
-
 void TrajectoryAwareSampler::sampleUniform(ompl::base::State* state) {
   inner_->sampleUniform(state);
   if (!obstacles_ || trajectory_.empty()) return;
   const Vec3 sample = toVec3(state);
-  // A collision query against a ball of the trigger radius is several times cheaper than a
-  // distance query, and far from obstacles (most samples) it settles the question alone.
-  if (obstacles_->isFree(sample, RobotBody::sphere(settings_.trigger_distance_m))) return;
+  // Whether a ball of the trigger radius meets an obstacle is several times cheaper to ask than
+  // a distance, and far from obstacles (most samples) it settles the question alone. Asked
+  // within the slack: at obstacle borders an occupancy grid answers from one bit instead of an
+  // exact search (then a sample up to the slack beyond the trigger distance may be refined too,
+  // as the distance test below allows).
+  if (!obstacles_->obstacleNear(sample, settings_.trigger_distance_m, settings_.obstacle_slack_m)) return;
   // Any obstacle point within the slack of the nearest places the ball as well (the ball is
   // metres wide); the distance test allows the same slack, so a backend whose ball query is
   // exact (the voxel grid's) refines exactly the samples it did with the nearest point.
@@ -92,14 +73,16 @@ void TrajectoryAwareSampler::sampleUniform(ompl::base::State* state) {
   double radius = settings_.ball_radius_m;
   for (unsigned round = 0; round <= settings_.attempts; ++round, radius *= 2.0) {
     for (unsigned i = 0; i < settings_.points_per_attempt; ++i) {
-      const Vec3 c = randomInBall(center, radius);
+      const Vec3 c = center + radius * candidates_.inUnitBall();
       if (!bounds_.contains(c)) continue;
       // Farther than fail_safe from *every* obstacle, not only from the one that triggered the
       // refinement (the paper's test): next to a wall or in a voxel map, a point beyond fail_safe
       // of one obstacle point can still touch the next one. Implies the paper's condition. One
       // collision query with a ball of that radius answers it (cheaper than a distance query);
-      // it also covers the body when the body is a sphere no larger than the ball.
-      if (!obstacles_->isFree(c, RobotBody::sphere(settings_.fail_safe_distance_m))) continue;
+      // it also covers the body when the body is a sphere no larger than the ball. Asked within
+      // the slack, so it may reject a candidate up to the slack beyond fail_safe, never pass one
+      // closer than fail_safe.
+      if (obstacles_->obstacleNear(c, settings_.fail_safe_distance_m, settings_.obstacle_slack_m)) continue;
       if (!(body_.shape == RobotBody::Shape::Sphere && body_.radius_m <= settings_.fail_safe_distance_m) &&
           !obstacles_->isFree(c, body_))
         continue;

@@ -7,6 +7,7 @@
 // to its nearest *tree vertex* as usual. (The authors' code returned the refined point itself as
 // x_nearest, a point not in the tree, and so connected segments that were never
 // collision-checked; keeping OMPL's invariant that x_nearest is a vertex avoids that.)
+#include <mavplan/fast_random.hpp>
 #include <mavplan/obstacle_query.hpp>
 
 #include <ompl/base/GenericParam.h>
@@ -25,7 +26,8 @@ struct TrajectoryAwareSettings {
   unsigned attempts = 2;              // times the radius doubles after the first ball
   double fail_safe_distance_m = 0.5;  // candidates must be farther than this from any obstacle
   // The obstacle point that places the candidate ball may be this much farther than the nearest
-  // one: lets a distance field answer (O(1) on voxel worlds) instead of an exact search.
+  // one, and the trigger and fail-safe balls are judged within it: lets a voxel world answer from
+  // its distance field and one bit of a dilation (O(1)) instead of exact searches.
   double obstacle_slack_m = 0.5;
 };
 
@@ -60,18 +62,13 @@ class TrajectoryAwareSampler : public ompl::base::StateSampler {
   std::uint64_t refinedSamples() const { return refined_->load(std::memory_order_relaxed); }
 
  private:
-  Vec3 randomInBall(const Vec3& center, double radius);
-
   ompl::base::StateSamplerPtr inner_;
   ObstacleQueryPtr obstacles_;
   RobotBody body_;
   Path3 trajectory_;
   Aabb bounds_;
   TrajectoryAwareSettings settings_;
-  // SplitMix64 for the candidates, seeded from an ompl::RNG (so OMPL's seed fixes it): OMPL's
-  // uniform01 costs ~20 ns a number here (libstdc++'s generate_canonical), this ~2 ns.
-  std::uint64_t candidate_state_;
-  double uniformSigned();  // uniform in [-1, 1)
+  FastRandom candidates_;  // the ball candidates' stream, seeded from rng_ (fast_random.hpp)
   std::shared_ptr<std::atomic<std::uint64_t>> refined_;
 };
 

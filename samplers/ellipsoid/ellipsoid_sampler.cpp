@@ -38,9 +38,7 @@ Eigen::Matrix3d rotationFromZTo(const Vec3& p) {
 
 EllipsoidSampler::EllipsoidSampler(const ompl::base::StateSpace* space,
                                    std::shared_ptr<const EllipsoidSamplerRegions> regions)
-    : ompl::base::StateSampler(space),
-      regions_(std::move(regions)),
-      default_(space->allocDefaultStateSampler()) {
+    : ompl::base::StateSampler(space), regions_(std::move(regions)), random_(FastRandom::seededFrom(rng_)) {
   const auto* rv = dynamic_cast<const ompl::base::RealVectorStateSpace*>(space);
   if (!rv || rv->getDimension() != 3)
     throw ompl::Exception("mavplan::EllipsoidSampler needs a 3-D RealVectorStateSpace, got '" +
@@ -50,12 +48,19 @@ EllipsoidSampler::EllipsoidSampler(const ompl::base::StateSpace* space,
   high_ = Vec3(b.high[0], b.high[1], b.high[2]);
 }
 
+ompl::base::StateSampler& EllipsoidSampler::defaultSampler() {
+  // Made on first use: most samples never need it, and each sampler owns an RNG whose seeding is
+  // a measurable share of a fast planner's solve.
+  if (!default_) default_ = space_->allocDefaultStateSampler();
+  return *default_;
+}
+
 Vec3 EllipsoidSampler::drawInside(const SamplingEllipsoid& e) {
-  // An isotropic Gaussian has no preferred direction: normalised, it is uniform on the sphere.
-  Vec3 dir(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
-  while (dir.squaredNorm() < 1e-24) dir = Vec3(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
-  const double radius = std::cbrt(rng_.uniform01());  // P(r <= s) = s^3: uniform in volume
-  return e.center + e.rotation * (radius / dir.norm() * dir).cwiseProduct(e.semi_axes);
+  // A point uniform in the unit ball, scaled by the semi-axes, rotated and translated: uniform in
+  // the ellipsoid (a linear map keeps uniformity). The paper's Algorithm 1 draws the unit-ball
+  // point as a Gaussian direction and a radius U^(1/3); rejection from the cube gives the same
+  // distribution at a fifth of the cost (fast_random.hpp).
+  return e.center + e.rotation * random_.inUnitBall().cwiseProduct(e.semi_axes);
 }
 
 bool EllipsoidSampler::drawInBounds(const SamplingEllipsoid& e, Vec3& out) {
@@ -69,26 +74,27 @@ bool EllipsoidSampler::drawInBounds(const SamplingEllipsoid& e, Vec3& out) {
 void EllipsoidSampler::sampleUniform(ompl::base::State* state) {
   // Whole-space draws keep every planner probabilistically complete even when no path exists
   // inside the ellipsoid.
-  if (rng_.uniform01() < regions_->fallback_probability) {
-    default_->sampleUniform(state);
+  if (random_.uniform01() < regions_->fallback_probability) {
+    defaultSampler().sampleUniform(state);
     return;
   }
-  const bool sphere = regions_->use_vehicle_sphere && rng_.uniform01() < regions_->vehicle_sphere_probability;
+  const bool sphere =
+      regions_->use_vehicle_sphere && random_.uniform01() < regions_->vehicle_sphere_probability;
   Vec3 p;
   if (drawInBounds(sphere ? regions_->vehicle_sphere : regions_->reduced, p))
     fromVec3(p, state);
   else
-    default_->sampleUniform(state);  // the region lies (almost) outside the bounds: never spin
+    defaultSampler().sampleUniform(state);  // the region lies (almost) outside the bounds: never spin
 }
 
 void EllipsoidSampler::sampleUniformNear(ompl::base::State* state, const ompl::base::State* near,
                                          double distance) {
-  default_->sampleUniformNear(state, near, distance);
+  defaultSampler().sampleUniformNear(state, near, distance);
 }
 
 void EllipsoidSampler::sampleGaussian(ompl::base::State* state, const ompl::base::State* mean,
                                       double std_dev) {
-  default_->sampleGaussian(state, mean, std_dev);
+  defaultSampler().sampleGaussian(state, mean, std_dev);
 }
 
 }  // namespace mavplan

@@ -4,6 +4,7 @@
 // the start is close to an obstacle and a small share of whole-space draws.
 #include <ompl/base/StateSampler.h>
 
+#include <mavplan/fast_random.hpp>
 #include <mavplan/geometry.hpp>
 #include <memory>
 
@@ -41,14 +42,18 @@ class EllipsoidSampler : public ompl::base::StateSampler {
   void sampleGaussian(ompl::base::State* state, const ompl::base::State* mean, double std_dev) override;
 
  private:
-  // Algorithm 1 for one point: Gaussian direction, radius U^(1/3), scaled, rotated, translated.
+  // Algorithm 1 for one point: uniform in the unit ball, scaled, rotated, translated.
   Vec3 drawInside(const SamplingEllipsoid& e);
   // Redraws until inside the space's bounds; false after max_bound_rejections misses.
   bool drawInBounds(const SamplingEllipsoid& e, Vec3& out);
 
+  // The space's default sampler, for the fallback draws and the local ones (made on first use).
+  ompl::base::StateSampler& defaultSampler();
+
   std::shared_ptr<const EllipsoidSamplerRegions> regions_;
   ompl::base::StateSamplerPtr default_;
   Vec3 low_, high_;
+  FastRandom random_;  // every draw of this sampler, seeded from rng_ (OMPL's seed fixes it)
 };
 
 }  // namespace mavplan

@@ -100,7 +100,9 @@ int main(int argc, char** argv) {
     f.ends.push_back(p + Vec3(n(rng), n(rng), n(rng)).normalized());  // 1 m away
   }
   const RobotBody sphere = RobotBody::sphere(0.3), robot = problem.robot;
-  std::vector<std::pair<std::string, RobotBody>> bodies = {{"sphere_0.3", sphere}};
+  // The 1 m sphere is the trajectory-aware sampler's default trigger ball.
+  std::vector<std::pair<std::string, RobotBody>> bodies = {{"sphere_0.3", sphere},
+                                                           {"sphere_1.0", RobotBody::sphere(1.0)}};
   if (robot.shape == RobotBody::Shape::Box) bodies.emplace_back("problem_box", robot);
   for (const auto& [name, body] : bodies)
     for (const bool segments : {false, true})

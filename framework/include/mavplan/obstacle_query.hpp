@@ -76,6 +76,15 @@ class ObstacleQuery {
     return nearestObstacle(position);
   }
 
+  // Whether an obstacle lies within `distance_m` of `position` (a ball of that radius there is
+  // not free), to within `slack_m`: true whenever one lies within distance_m, false whenever none
+  // lies within distance_m + slack_m, either answer between. For callers that need the ball's
+  // verdict only roughly (the trajectory-aware sampler's trigger and fail-safe balls): backends
+  // with an occupancy grid answer from one bit (the voxel worlds, for slack_m of 1.75 voxels or
+  // more), skipping the exact test at obstacle borders. The default is the exact answer.
+  virtual bool obstacleNear(const Vec3& position, double distance_m, double /*slack_m*/) const {
+    return !isFree(position, RobotBody::sphere(distance_m));
+  }
   // One representative point per obstacle element within `radius_m` of `center` (a voxel
   // centre for voxel maps, the closest point of each primitive for primitive worlds).
   virtual std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const = 0;

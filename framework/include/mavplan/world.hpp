@@ -65,6 +65,9 @@ class FclWorld : public ObstacleQuery {
   // From the grid colliders' feature transform when they answer for every obstacle and
   // slack_m covers their bound; else the exact answer.
   std::optional<NearestObstacle> roughNearestObstacle(const Vec3& position, double slack_m) const override;
+  // From one bit of the grid colliders' dilation of the ball when they answer for every
+  // obstacle and slack_m covers a cell's diagonal (VoxelCollider::kBandSlack); else exact.
+  bool obstacleNear(const Vec3& position, double distance_m, double slack_m) const override;
   std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const override;
   double resolution_m() const override;
   void prepare(const RobotBody& body) const override;
