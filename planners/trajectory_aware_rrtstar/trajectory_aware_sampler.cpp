@@ -64,8 +64,8 @@ void TrajectoryAwareSampler::sampleUniform(ompl::base::State* state) {
   // as the distance test below allows).
   if (!obstacles_->obstacleNear(sample, settings_.trigger_distance_m, settings_.obstacle_slack_m)) return;
   // Any obstacle point within the slack of the nearest places the ball as well (the ball is
-  // metres wide); the distance test allows the same slack, so a backend whose ball query is
-  // exact (the voxel grid's) refines exactly the samples it did with the nearest point.
+  // metres wide); the distance test allows the same slack, so a backend that judges the ball
+  // exactly refines exactly the samples it would with the nearest point.
   const auto obstacle = obstacles_->roughNearestObstacle(sample, settings_.obstacle_slack_m);
   if (!obstacle || obstacle->distance_m > settings_.trigger_distance_m + settings_.obstacle_slack_m) return;
 
