@@ -395,6 +395,8 @@ TEST(VoxelCollision, ObstacleNearHoldsItsSlack) {
   EXPECT_FALSE(FclWorld(kRes).obstacleNear(Vec3::Zero(), 1.0, 1.0)) << "empty world";
   EXPECT_TRUE(t.grid->obstacleNear(Vec3(std::nan(""), 0, 0), 1.0, slack));
   EXPECT_FALSE(t.grid->obstacleNear(Vec3(1e6, 0, 0), 1.0, slack)) << "far outside the grid";
+  for (const double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity()})
+    EXPECT_TRUE(t.grid->obstacleNear(Vec3(2, 2, 2), bad, slack)) << "no valid radius: " << bad;
 }
 
 // Points and segments kilometres away from the voxels, and non-finite ones.

@@ -511,7 +511,8 @@ bool FclWorld::isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body
 
 bool FclWorld::obstacleNear(const Vec3& position, double distance_m, double slack_m) const {
   const RobotBody ball = RobotBody::sphere(distance_m);
-  if (!position.allFinite()) return true;  // as isFree: a NaN is never called clear
+  // As isFree: a NaN is never called clear; nor is anything near a ball of no valid radius.
+  if (!position.allFinite() || !(distance_m >= 0.0 && distance_m < kInfinity)) return true;
   impl_->broadphase();
   if (impl_->colliders.empty() || impl_->check_count != 0) return !isFree(position, ball);
   for (const auto& c : impl_->colliders)
