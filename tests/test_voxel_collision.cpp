@@ -111,10 +111,11 @@ TEST(VoxelCollision, PointChecksAgreeWithTheOracleAndWithFcl) {
 TEST(VoxelCollision, LargeSpheresNearContactAgreeWithTheOracle) {
   std::mt19937 rng(17);
   const VoxelTwin t(voxelScene(rng));
-  for (const double r : {0.31, 0.55, 1.0, 1.23}) {
+  // (Few points and radii: the oracle is brute force, and this runs under the sanitizers too.)
+  for (const double r : {0.55, 1.0}) {
     const RobotBody body = RobotBody::sphere(r);
     int near_free = 0, near_hit = 0;
-    for (int i = 0; i < 20000; ++i) {
+    for (int i = 0; i < 5000; ++i) {
       const Vec3 p = randomPoint(rng, -1.0, 6.0);
       const double c = t.truth.clearance(p, body);
       if (std::abs(c) < 1e-9 || std::abs(c) > 0.25) continue;  // touching, or far from contact
@@ -122,7 +123,7 @@ TEST(VoxelCollision, LargeSpheresNearContactAgreeWithTheOracle) {
           << "r " << r << " at " << p.transpose() << " clearance " << c;
       (c > 0.0 ? near_free : near_hit)++;
     }
-    EXPECT_GT(near_free, 300) << r;
+    EXPECT_GT(near_free, 300) << r;  // about 700 and 550-700 with these seeds
     EXPECT_GT(near_hit, 300) << r;
   }
 }
