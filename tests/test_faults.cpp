@@ -19,31 +19,29 @@ namespace {
 
 using namespace mavplan::executive;
 
-const std::string kDir = std::string(MAVPLAN_TEST_DATA_DIR) + "/faults";
-
 // A 24 m line at 2 m with two trunks on it (x = 11), in the simulator at 4x.
 std::string mission() {
-  std::filesystem::create_directories(kDir);
-  std::ofstream(kDir + "/world.yaml")
-      << "bounds: {min: [-5, -10, 0], max: [30, 10, 10]}\nground: true\n"
-         "obstacles:\n"
-         "  - {type: cylinder, center: [11, 0.3, 3], radius: 0.3, height: 6}\n"
-         "  - {type: cylinder, center: [11, -0.3, 3], radius: 0.3, height: 6}\n";
-  const std::string path = kDir + "/mission.yaml";
-  std::ofstream(path)
-      << "name: faults\n"
-         "drone: {type: mavplan::SimDrone, params: {world_file: world.yaml, real_time_factor: 4}}\n"
-         "map: {type: mavplan::RTreeMap}\n"
-         "perception: {merge_scans: 3, obs_avoid_distance_m: 5.0, resolution_m: 0.2, "
-         "ground: {method: height, height_m: 0.3}}\n"
-         "planner: rrtconnect\n"
-         "planners: " MAVPLAN_SOURCE_DIR
-         "/config/planners.yaml\n"
-         "estimator: {replanning_distance_m: 8.0, obs_avoid_distance_m: 5.0, delta_m: 0.6}\n"
-         "controller: {max_speed_mps: 1.5, max_accel_mps2: 2.0}\n"
-         "timeouts: {mission_s: 120, loss_s: 3}\n"
-         "waypoints: [[0, 0, 2], [24, 0, 2]]\n";
-  return path;
+  // Every test of this file writes these same two files, from parallel processes: whole, then
+  // renamed into place, so that none reads the other's half-written copy.
+  mavplan::test::writeTestFile("faults/world.yaml",
+                               "bounds: {min: [-5, -10, 0], max: [30, 10, 10]}\nground: true\n"
+                               "obstacles:\n"
+                               "  - {type: cylinder, center: [11, 0.3, 3], radius: 0.3, height: 6}\n"
+                               "  - {type: cylinder, center: [11, -0.3, 3], radius: 0.3, height: 6}\n");
+  return mavplan::test::writeTestFile(
+      "faults/mission.yaml",
+      "name: faults\n"
+      "drone: {type: mavplan::SimDrone, params: {world_file: world.yaml, real_time_factor: 4}}\n"
+      "map: {type: mavplan::RTreeMap}\n"
+      "perception: {merge_scans: 3, obs_avoid_distance_m: 5.0, resolution_m: 0.2, "
+      "ground: {method: height, height_m: 0.3}}\n"
+      "planner: rrtconnect\n"
+      "planners: " MAVPLAN_SOURCE_DIR
+      "/config/planners.yaml\n"
+      "estimator: {replanning_distance_m: 8.0, obs_avoid_distance_m: 5.0, delta_m: 0.6}\n"
+      "controller: {max_speed_mps: 1.5, max_accel_mps2: 2.0}\n"
+      "timeouts: {mission_s: 120, loss_s: 3}\n"
+      "waypoints: [[0, 0, 2], [24, 0, 2]]\n");
 }
 
 // Sanitized builds run several times slower: fly those in real time (the watchdogs count clock

@@ -28,11 +28,9 @@ using namespace mavplan::executive;
 
 const std::string kDir = std::string(MAVPLAN_TEST_DATA_DIR) + "/fly";
 
+// Whole, then renamed into place: tests in parallel processes write the same files.
 std::string write(const std::string& name, const std::string& text) {
-  std::filesystem::create_directories(kDir);
-  const std::string path = kDir + "/" + name;
-  std::ofstream(path) << text;
-  return path;
+  return mavplan::test::writeTestFile("fly/" + name, text);
 }
 
 // A 24 m line at 2 m, with two trunks on it and/or a ball crossing it at x = 16.

@@ -9,17 +9,19 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
 
 namespace mavplan::test {
 
-// Writes `text` to MAVPLAN_TEST_DATA_DIR/<name> and returns the path.
+// Writes `text` to MAVPLAN_TEST_DATA_DIR/<name> (making its folders) and returns the path.
 // Written whole, then renamed into place: tests in parallel processes write the same shared
 // files (a planner registry, a world), and a reader must never see one half-written.
 inline std::string writeTestFile(const std::string& name, const std::string& text) {
   const std::string path = std::string(MAVPLAN_TEST_DATA_DIR) + "/" + name;
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::ofstream(tmp) << text;
   std::rename(tmp.c_str(), path.c_str());
