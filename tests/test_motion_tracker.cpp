@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
 #include <iostream>
 #include <stdexcept>
+#include <vector>
 
 using namespace mavplan;
 using namespace mavplan::executive;
@@ -47,6 +49,38 @@ void addCylinder(std::vector<Eigen::Vector3f>& pts, const Vec3& c, double r, dou
                        static_cast<float>(c.y() + r * std::sin(a)), static_cast<float>(z));
     }
 }
+
+// Obstacle points in the plane z = 2 (rings around the origin): exact point-to-body tests.
+class PlanePoints final : public ObstacleQuery {
+ public:
+  // Points every 0.02 m of arc on a circle of radius `r` round the origin, except within
+  // `gap_deg` of the +x axis.
+  void ring(double r, double gap_deg = 0.0) {
+    const int n = static_cast<int>(2.0 * M_PI * r / 0.02);
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * M_PI * k / n;
+      if (std::abs(std::remainder(a, 2.0 * M_PI)) < gap_deg * M_PI / 180.0) continue;
+      points_.emplace_back(r * std::cos(a), r * std::sin(a), 2.0);
+    }
+  }
+  bool isFree(const Vec3& p, const RobotBody& body) const override { return isSegmentFree(p, p, body); }
+  bool isSegmentFree(const Vec3& a, const Vec3& b, const RobotBody& body) const override {
+    const Vec3 ab = b - a;
+    for (const Vec3& q : points_) {
+      const double f =
+          ab.squaredNorm() > 0.0 ? std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      if ((q - (a + f * ab)).norm() <= body.boundingRadius()) return false;
+    }
+    return true;
+  }
+  double clearance(const Vec3&, const RobotBody&) const override { return 0.0; }
+  std::optional<NearestObstacle> nearestObstacle(const Vec3&) const override { return std::nullopt; }
+  std::vector<Vec3> obstaclesWithin(const Vec3&, double) const override { return {}; }
+  double resolution_m() const override { return 0.02; }
+
+ private:
+  std::vector<Vec3> points_;
+};
 
 MotionConfig config() {
   MotionConfig c;
@@ -244,6 +278,45 @@ TEST(MotionTracker, EvadesAMoverClosingInOnAHoveringVehicle) {
       chooseEvasion(p, Vec3::Zero(), {mover(Vec3(-1.1, 0, 2), Vec3(-1, 0, 0))}, 0.0, body, nullptr, c).evade);
   EXPECT_TRUE(
       chooseEvasion(p, Vec3::Zero(), {mover(Vec3(-0.7, 0, 2), Vec3(-1, 0, 0))}, 0.0, body, nullptr, c).evade);
+}
+
+// When the safety margin blocks every way out, the plain body may escape (holding would leave
+// the vehicle in the mover's way), but never in a direction worse than braking to a hover.
+TEST(MotionTracker, EvadesWithThePlainBodyWhenTheMarginBlocksEveryWayButNeverTowardTheMover) {
+  const MotionConfig c = config();
+  const RobotBody body = RobotBody::sphere(0.3);
+  const Vec3 p(0, 0, 2);
+  const std::vector<MovingObstacle> behind{mover(Vec3(-3, 0, 2), Vec3(1.5, 0, 0))};
+  const std::vector<MovingObstacle> ahead{mover(Vec3(3, 0, 2), Vec3(-1.5, 0, 0))};
+  // A ring at 2 m: 1.5 m of escape reaches it with the 0.3 m margin (0.6 m), not without.
+  PlanePoints ring;
+  ring.ring(2.0);
+  const EvasionDecision with = chooseEvasion(p, Vec3::Zero(), behind, 0.0, body, &ring, c, 0.0);
+  ASSERT_TRUE(with.evade);
+  EXPECT_FALSE(with.plain_body) << "no margin asked: the first pass finds it";
+  const EvasionDecision d = chooseEvasion(p, Vec3::Zero(), behind, 0.0, body, &ring, c, 0.3);
+  ASSERT_TRUE(d.evade);
+  EXPECT_TRUE(d.plain_body);
+  EXPECT_GT(std::abs(d.direction.y()), 0.9) << "out of the mover's line, as with the margin";
+  // A second ring at 1.05 m, open only within 20 degrees of +x: the plain body's one way out
+  // runs along +x. Ahead of a mover from behind it gains room over hovering; into a mover
+  // coming head-on it loses room: hold.
+  PlanePoints narrow = ring;
+  narrow.ring(1.05, 20.0);
+  const EvasionDecision flee = chooseEvasion(p, Vec3::Zero(), behind, 0.0, body, &narrow, c, 0.3);
+  ASSERT_TRUE(flee.evade);
+  EXPECT_TRUE(flee.plain_body);
+  EXPECT_NEAR(flee.direction.x(), 1.0, 1e-9);
+  const EvasionDecision into = chooseEvasion(p, Vec3::Zero(), ahead, 0.0, body, &narrow, c, 0.3);
+  ASSERT_TRUE(into.evade);
+  EXPECT_FALSE(into.plain_body);
+  EXPECT_EQ(into.direction, Vec3::Zero()) << "every way out is blocked or worse than a hover";
+  // Closed all round for the plain body too: hold, as before.
+  PlanePoints closed = ring;
+  closed.ring(1.05);
+  const EvasionDecision none = chooseEvasion(p, Vec3::Zero(), behind, 0.0, body, &closed, c, 0.3);
+  ASSERT_TRUE(none.evade);
+  EXPECT_EQ(none.direction, Vec3::Zero());
 }
 
 TEST(MotionTracker, RejectsBadConfig) {

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 using mavplan::Path3;
 using mavplan::Vec3;
@@ -246,6 +247,11 @@ TEST(MoverMask, TheMoversOwnPointsAreFreedAndEverythingElseStays) {
   EXPECT_TRUE(map->obstacleNear(Vec3(4.6, 0, 2), kBodyR, 0.3));
   EXPECT_FALSE(masked->obstacleNear(Vec3(4.6, 0, 2), kBodyR, 0.3)) << "masked as isFree masks it";
   EXPECT_TRUE(masked->obstacleNear(Vec3(8, 0.2, 2), kBodyR, 0.3)) << "the trunk stays";
+  for (const double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity()}) {
+    EXPECT_TRUE(masked->obstacleNear(Vec3(1, 5, 2), bad, 0.3)) << "no valid radius: " << bad;
+    EXPECT_TRUE(map->obstacleNear(Vec3(1, 5, 2), bad, 0.3)) << "the default, no valid radius: " << bad;
+  }
+  EXPECT_TRUE(masked->obstacleNear(Vec3(std::nan(""), 5, 2), kBodyR, 0.3));
   EXPECT_FALSE(masked->isSegmentFree(Vec3(6, 0, 2), Vec3(9, 0, 2), body));  // the trunk stays
   EXPECT_FALSE(masked->isFree(Vec3(8, 0.2, 2), body));
   EXPECT_EQ(masked->obstaclesWithin(Vec3(6, 0, 2), 3.0).size(), 1u);

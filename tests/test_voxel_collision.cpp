@@ -4,6 +4,7 @@
 #include "analytic_world.hpp"
 #include "framework/src/voxel_collider.hpp"
 #include "framework/src/voxel_feature_transform.hpp"
+#include "test_helpers.hpp"
 
 #include <mavplan/world.hpp>
 
@@ -15,6 +16,8 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -398,6 +401,16 @@ TEST(VoxelCollision, ObstacleNearHoldsItsSlack) {
   EXPECT_FALSE(t.grid->obstacleNear(Vec3(1e6, 0, 0), 1.0, slack)) << "far outside the grid";
   for (const double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity()})
     EXPECT_TRUE(t.grid->obstacleNear(Vec3(2, 2, 2), bad, slack)) << "no valid radius: " << bad;
+  // isFree with such a body is a clear error (the planner's solve() reports it), not a dilation
+  // built from an undefined integer conversion, nor one more for every NaN query.
+  for (const double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity()}) {
+    const std::string what = mavplan::test::messageOf<std::invalid_argument>(
+        [&] { t.grid->isFree(Vec3(2, 2, 2), RobotBody::sphere(bad)); });
+    EXPECT_NE(what.find("sphere of no valid radius"), std::string::npos) << what;
+  }
+  const std::string what = mavplan::test::messageOf<std::invalid_argument>(
+      [&] { t.grid->isFree(Vec3(2, 2, 2), RobotBody::box(Vec3(1, std::nan(""), 1))); });
+  EXPECT_NE(what.find("box of no valid size"), std::string::npos) << what;
 }
 
 // Points and segments kilometres away from the voxels, and non-finite ones.

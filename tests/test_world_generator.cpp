@@ -382,3 +382,23 @@ TEST(GenerateCli, CommittedVoxelWorldsMatchTheExport) {
     EXPECT_CONTAINS(twin, "  voxel_collision: fcl\n  octomap: ../" + name + ".bt\n");
   }
 }
+
+// Regression: the rasterised twins of the Table 1 and forest worlds (tools/sphere_grid_worlds.sh)
+// are what the CLI writes now, byte for byte.
+TEST(GenerateCli, CommittedSphereGridWorldsMatchTheExport) {
+  const std::string committed = mavplan::test::sourceConfig("bench/worlds/sphere_grid/");
+  const std::string dir = std::string(MAVPLAN_TEST_DATA_DIR) + "/gen_sphere_grid_worlds";
+  std::filesystem::create_directories(dir);
+  for (int seed = 0; seed < 10; ++seed) {
+    for (const std::string kind : {"boxes", "forest"}) {
+      const std::string name = (kind == "boxes" ? "table1_boxes_0" : "forest_0") + std::to_string(seed);
+      const CliRun run = runCli("generate " + kind + " --seed " + std::to_string(seed) +
+                                " --format bt --out " + dir + "/" + name + ".yaml");
+      ASSERT_EQ(run.status, 0) << run.err;
+      EXPECT_EQ(readFile(dir + "/" + name + ".yaml"), readFile(committed + name + ".yaml"))
+          << name << ".yaml drifted; regenerate with tools/sphere_grid_worlds.sh";
+      EXPECT_EQ(readFile(dir + "/" + name + ".bt"), readFile(committed + name + ".bt"))
+          << name << ".bt drifted; regenerate with tools/sphere_grid_worlds.sh";
+    }
+  }
+}

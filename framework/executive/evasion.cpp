@@ -78,30 +78,55 @@ EvasionDecision chooseEvasion(const Vec3& p, const Vec3& velocity_mps,
   for (const MovingObstacle& m : movers)
     if (m.id == d.mover_id && horizontalNorm(m.velocity_mps) > 1e-9)
       threat_dir = horizontal(m.velocity_mps).normalized();
-  double best_capped = -std::numeric_limits<double>::infinity(), best_perp = -1.0, best_raw = best_capped;
-  for (int k = 0; k < 16; ++k) {
-    const double a = k * M_PI / 8.0;
-    const Vec3 dir(std::cos(a), std::sin(a), 0.0);
-    // From a little way out: the mover's own points (in the map, beside the body) must not
-    // veto every direction.
-    if (map && !map->isSegmentFree(p + dir * 0.4, p + dir * std::max(0.5, config.evade_speed_mps), map_body))
-      continue;
-    double score = std::numeric_limits<double>::infinity();
-    for (const MovingObstacle& m : movers)
-      score =
-          std::min(score, minGapAccelerating(p, horizontal(velocity_mps), dir * config.evade_speed_mps,
-                                             config.evade_accel_mps2, m, now_s, r, config.evade_horizon_s));
-    const double capped = std::min(score, safe_gap);
-    const double perp = std::abs(dir.x() * threat_dir.y() - dir.y() * threat_dir.x());
-    const bool better = capped > best_capped + 1e-6 ||
-                        (capped > best_capped - 1e-6 &&
-                         (perp > best_perp + 1e-6 || (perp > best_perp - 1e-6 && score > best_raw + 1e-6)));
-    if (better) {
-      best_capped = capped;
-      best_perp = perp;
-      best_raw = score;
-      d.direction = dir;
+  // Picks among the 16 directions whose first second of escape the map leaves free for body
+  // `b`, those scoring above `floor` (the smallest gap to any mover on the way); true when one
+  // was chosen.
+  auto pick = [&](const RobotBody& b, double floor) {
+    double best_capped = -std::numeric_limits<double>::infinity(), best_perp = -1.0, best_raw = best_capped;
+    bool found = false;
+    for (int k = 0; k < 16; ++k) {
+      const double a = k * M_PI / 8.0;
+      const Vec3 dir(std::cos(a), std::sin(a), 0.0);
+      // From a little way out: the mover's own points (in the map, beside the body) must not
+      // veto every direction.
+      if (map && !map->isSegmentFree(p + dir * 0.4, p + dir * std::max(0.5, config.evade_speed_mps), b))
+        continue;
+      double score = std::numeric_limits<double>::infinity();
+      for (const MovingObstacle& m : movers)
+        score =
+            std::min(score, minGapAccelerating(p, horizontal(velocity_mps), dir * config.evade_speed_mps,
+                                               config.evade_accel_mps2, m, now_s, r, config.evade_horizon_s));
+      if (!(score > floor)) continue;
+      const double capped = std::min(score, safe_gap);
+      const double perp = std::abs(dir.x() * threat_dir.y() - dir.y() * threat_dir.x());
+      const bool better = capped > best_capped + 1e-6 ||
+                          (capped > best_capped - 1e-6 &&
+                           (perp > best_perp + 1e-6 || (perp > best_perp - 1e-6 && score > best_raw + 1e-6)));
+      if (better) {
+        best_capped = capped;
+        best_perp = perp;
+        best_raw = score;
+        d.direction = dir;
+        found = true;
+      }
     }
+    return found;
+  };
+  if (pick(map_body, -std::numeric_limits<double>::infinity()) || !map) return d;
+  // Every way out is blocked for the body with its margin. Holding would leave the vehicle in
+  // the mover's way (a real-time campaign flight held beside a passing mover and was grazed), so
+  // before that: the plain body (the margin is for planned paths; this is one second of escape),
+  // in a direction that keeps more room from the movers than braking to a hover would.
+  double hold = std::numeric_limits<double>::infinity();
+  for (const MovingObstacle& m : movers)
+    hold = std::min(hold, minGapAccelerating(p, horizontal(velocity_mps), Vec3::Zero(),
+                                             config.evade_accel_mps2, m, now_s, r, config.evade_horizon_s));
+  // "More room" by at least kMinGain_m: scores are sampled every 0.05 s, so two ways into the
+  // same contact can differ by up to a twentieth of a second of closing speed.
+  constexpr double kMinGain_m = 0.2;
+  if (pick(body, hold + kMinGain_m)) {
+    d.plain_body = true;
+    return d;
   }
   return d;  // direction stays zero when every direction is blocked: the caller holds
 }

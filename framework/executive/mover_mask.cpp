@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mavplan::executive {
 
@@ -55,6 +56,9 @@ class MaskedQuery final : public ObstacleQuery {
   // Masking only frees: where the map has nothing near, neither has the mask; elsewhere the
   // exact test (which applies the mask).
   bool obstacleNear(const Vec3& p, double distance_m, double slack_m) const override {
+    // As the map: a NaN point, or a ball of no valid radius, is never "nothing near".
+    if (!p.allFinite() || !(distance_m >= 0.0 && distance_m < std::numeric_limits<double>::infinity()))
+      return true;
     return base_->obstacleNear(p, distance_m, slack_m) && !isFree(p, RobotBody::sphere(distance_m));
   }
   std::vector<Vec3> obstaclesWithin(const Vec3& center, double radius_m) const override {

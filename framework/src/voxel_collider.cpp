@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace mavplan::detail {
 
@@ -275,6 +277,19 @@ inline const VoxelCollider::Dilation* VoxelCollider::publishedFor(const RobotBod
 
 const VoxelCollider::Dilation& VoxelCollider::dilationFor(const RobotBody& body) const {
   if (const Dilation* d = publishedFor(body)) return *d;
+  // A size that is NaN, negative or infinite has no dilation: the stencils would convert it to
+  // an integer (undefined), and NaN never equals itself, so each query would build another.
+  // Only here, off the hot path (a valid body is found above); the caller's solve() turns the
+  // throw into a failure that names it.
+  const bool sphere = body.shape == RobotBody::Shape::Sphere;
+  if (sphere ? !(body.radius_m >= 0.0 && body.radius_m < kInf)
+             : !(body.size_m.array() >= 0.0).all() || !body.size_m.allFinite())
+    throw std::invalid_argument(sphere ? "voxel collision query with a sphere of no valid radius (" +
+                                             std::to_string(body.radius_m) + " m)"
+                                       : "voxel collision query with a box of no valid size (" +
+                                             std::to_string(body.size_m.x()) + " x " +
+                                             std::to_string(body.size_m.y()) + " x " +
+                                             std::to_string(body.size_m.z()) + " m)");
   std::lock_guard<std::mutex> lock(dilations_mutex_);
   for (const auto& d : dilations_)
     if (sameBody(d->body, body)) return *d;

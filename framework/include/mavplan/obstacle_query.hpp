@@ -5,6 +5,7 @@
 #include <mavplan/geometry.hpp>
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -83,6 +84,8 @@ class ObstacleQuery {
   // with an occupancy grid answer from one bit (the voxel worlds, for slack_m of 1.75 voxels or
   // more), skipping the exact test at obstacle borders. The default is the exact answer.
   virtual bool obstacleNear(const Vec3& position, double distance_m, double /*slack_m*/) const {
+    // A ball of no valid radius (NaN, negative, infinite) is never "nothing near".
+    if (!(distance_m >= 0.0 && distance_m < std::numeric_limits<double>::infinity())) return true;
     return !isFree(position, RobotBody::sphere(distance_m));
   }
   // One representative point per obstacle element within `radius_m` of `center` (a voxel

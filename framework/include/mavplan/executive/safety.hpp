@@ -71,10 +71,15 @@ struct EvasionDecision {
   // Body surface to mover surface at the closest approach, over the movers still closing in (a
   // mover whose closest approach is now, not touching, is moving away and does not count).
   double predicted_gap_m = 0.0;
+  // `direction` is clear of the map for the plain body only: no direction was for the body
+  // plus the margin, and this one keeps at least 0.2 m more room from the movers than braking
+  // to a hover.
+  bool plain_body = false;
 };
 // Vehicle at `p` with velocity `velocity_mps`; `map` (may be null) vetoes escape directions
 // blocked, for the body plus map_margin_m, from 0.4 m out (the mover's own mapped points sit
-// beside the body) to max(0.5 m, the distance the escape covers in 1 s).
+// beside the body) to max(0.5 m, the distance the escape covers in 1 s). When the margin
+// blocks every direction, the plain body is tried (plain_body) before the zero direction (hold).
 // The threat is judged along the vehicle's constant velocity or, with `schedule` (a timed plan
 // the vehicle keeps: space_time.hpp), along the positions its schedule holds: a vehicle braking
 // to wait for a mover is not chased off by a straight-line extrapolation of its approach.
