@@ -9,7 +9,7 @@
 #                  setting for real-time replanning) | time_limit (keep improving until the limit)
 #     smooth:      bspline (default: the paper's B-spline, re-checked; falls back to shortcut,
 #                  then to the raw path if it would collide) | shortcut | shortcut_bspline
-#                  (shortcut first, then the B-spline: shorter, not the paper's) | none
+#                  (string pulling first, then the B-spline: shorter, not the paper's) | none
 #     description: free text shown by `mavplan planners`
 #
 # One type may appear under several ids with different parameters.

@@ -448,6 +448,24 @@ TEST(SmoothPath, MethodsAndShortPaths) {
   EXPECT_STREQ(toString(Smoothing::None), "none");
 }
 
+// A wide detour round a box: one greedy pull along the detour's own points keeps a corner
+// halfway along its top; pulled again along its own segments the string tightens round the
+// box's corners (the taut path is about 9.9 m for the 0.2 m body).
+TEST(SmoothPath, ShortcutPullsTheStringTautRoundCorners) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  Scene scene(cube(10));
+  scene.addBox(Vec3(5, 5, 5), Vec3(1, 2.5, 1));
+  const RobotBody body = RobotBody::sphere(0.2);
+  const auto si = makeSpaceInformation(scene.bounds, scene.world, body);
+  const Path3 raw = {Vec3(1, 5, 5), Vec3(3, 9, 5), Vec3(7, 9, 5), Vec3(9, 5, 5)};
+  ASSERT_TRUE(polylineFree(raw, *scene.world, body));
+  const SmoothingResult s = smoothPath(raw, Smoothing::ShortcutBSpline, *scene.world, body, si);
+  const auto check = scene.truth.checkPath(s.path, body);
+  EXPECT_TRUE(check.free) << check.describe();
+  EXPECT_LT(pathLength(s.path), 10.4) << s.used;  // 10.54 m with one pull, 10.31 m now
+  EXPECT_GT(pathLength(s.path), 9.8) << "no shorter than the taut path";
+}
+
 // Random free polylines that hug obstacles (vertices 1 mm to 0.3 m from them) in cluttered
 // worlds, for sphere and box bodies: whatever smoothing returns is free by the oracle.
 TEST(SmoothPath, NeverReturnsACollidingPathOnRandomHuggingPolylines) {

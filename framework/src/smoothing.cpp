@@ -1,6 +1,7 @@
 #include <mavplan/smoothing.hpp>
 
 #include <mavplan/bspline.hpp>
+#include <mavplan/geometry.hpp>
 #include <mavplan/ompl_collision.hpp>
 
 #include <ompl/geometric/PathGeometric.h>
@@ -89,7 +90,14 @@ SmoothingResult smoothPath(const Path3& raw, Smoothing method, const ObstacleQue
     if (method == Smoothing::ShortcutBSpline) {
       // The pulled string is free by construction (each segment checked; the densified raw
       // path's own steps are free, so the pull always advances); its spline is re-checked.
-      const Path3 pulled = pullString(raw, obstacles, body, max_segment_m);
+      Path3 pulled = pullString(raw, obstacles, body, max_segment_m);
+      // Pulled again through points along its own segments, the string cuts the corners the raw
+      // path's points left (each pass from points of the last: never longer); a few passes.
+      for (int pass = 0; pass < 4 && pulled.size() >= 3; ++pass) {
+        Path3 again = pullString(pulled, obstacles, body, 0.5 * max_segment_m);
+        if (pathLength(again) > pathLength(pulled) * (1.0 - 1e-3)) break;
+        pulled = std::move(again);
+      }
       if (polylineFree(pulled, obstacles, body)) {
         if (pulled.size() >= 3)
           if (auto curve = bsplineSmooth(pulled, obstacles, body, max_segment_m))

@@ -11,8 +11,9 @@ enum class Termination {
 };
 
 // What is done to a raw path (smoothing.hpp).
-// BSpline: the paper's B-spline through the raw path. ShortcutBSpline: OMPL's shortcutting first,
-// then the B-spline through the shortcut path (shorter; not the paper's pipeline).
+// BSpline: the paper's B-spline through the raw path. Shortcut: OMPL's shortcutting.
+// ShortcutBSpline: string pulling first (greedy, then again along its own segments), then the
+// B-spline through the pulled path (shorter; not the paper's pipeline).
 enum class Smoothing { BSpline, Shortcut, ShortcutBSpline, None };
 const char* toString(Smoothing smoothing);
 
