@@ -2,6 +2,7 @@
 // (speed_profile.hpp), and the timed conflict check that flies it (predicted_obstacles.hpp).
 #include <mavplan/executive/mover_mask.hpp>
 #include <mavplan/executive/predicted_obstacles.hpp>
+#include <mavplan/executive/space_time.hpp>
 #include <mavplan/executive/speed_profile.hpp>
 
 #include <gtest/gtest.h>
@@ -265,4 +266,38 @@ TEST(MoverMask, TheMoversOwnPointsAreFreedAndEverythingElseStays) {
   m.z_min = 0.0, m.z_max = 4.0;
   m.coasted = true;
   EXPECT_FALSE(maskMovers(map, {m}, 0.0)->isSegmentFree(Vec3(3, 0, 2), Vec3(6, 0, 2), body));
+}
+
+// T_online itself is taken for a timed plan only if the estimator's conflict check would pass it
+// too: the margin on every stretch, the first one included unless the vehicle already sits in
+// the margin (then the plain body there: its way out). A first stretch grazing a trunk within
+// the margin was taken, the conflict check refused it at once, and the two answered each other
+// for 260 s with the vehicle standing still (campaign group seed 8).
+TEST(SpaceTime, TOnlineIsTakenOnlyWhereTheConflictCheckPassesIt) {
+  const mavplan::RobotBody body = mavplan::RobotBody::sphere(kBodyR);
+  const double margin = 0.3;  // 0.6 m with the body, plus the voxel's 0.17 m half diagonal
+  ReplanRequest request;
+  request.start = Vec3(0, 0, 2);
+  request.target = {{0, 0, 2}, {5, 0, 2}, {10, 0, 2}};
+  int planner_calls = 0;
+  const Replanner planner = [&](const ReplanRequest&, const mavplan::ObstacleQueryPtr&) {
+    ++planner_calls;
+    return ReplanOutcome{};
+  };
+  auto input = [&](std::vector<Vec3> trunk) {
+    return SpaceTimeInput{request, std::make_shared<VoxelPoints>(std::move(trunk)), {}, 0.0, 0.0, body,
+                          margin};
+  };
+  // A trunk 0.75 m beside the first stretch, the vehicle 3 m from it: within the margin, not
+  // within the body.
+  const ReplanOutcome grazing =
+      spaceTimeReplan(planner, input({Vec3(3, 0.75, 2)}), motion(), limits(), false);
+  EXPECT_FALSE(grazing.solved);
+  EXPECT_NE(grazing.message.find("blocked by the map"), std::string::npos) << grazing.message;
+  // The vehicle inside the margin beside it: the first stretch is its way out.
+  const ReplanOutcome way_out = spaceTimeReplan(planner, input({Vec3(0, 0.6, 2)}), motion(), limits(), false);
+  EXPECT_TRUE(way_out.solved) << way_out.message;
+  // Nothing near: taken.
+  EXPECT_TRUE(spaceTimeReplan(planner, input({Vec3(3, 3, 2)}), motion(), limits(), false).solved);
+  EXPECT_EQ(planner_calls, 0);
 }

@@ -107,3 +107,36 @@ TEST(TrackLifecycle, AMoverBelowTheLidarsViewIsCoasted) {
       Vec3(0, 0, 6.5), 3.0, [](auto&, double) {}, c);
   EXPECT_NEAR(dropped.t_s, 1.0 + c.track_timeout_s, 0.11);
 }
+
+// A mover passing just in front of a thick trunk: for about a second their points form one
+// cluster, whose centroid sits on the trunk, beyond the mover (overtaking seed 42 in the
+// campaign). The mover must stay a mover all along, with the same id, and keep a velocity the
+// moment it shows again (a track reborn without one was no mover for three scans, and the
+// evasion called it passed).
+TEST(TrackLifecycle, AMoverPassingInFrontOfATrunkKeepsItsTrackAndItsVelocity) {
+  const MotionConfig c = config();
+  const Vec3 sensor(0, 0, 2);
+  const Vec3 v(0.0, 1.5, 0.0);
+  MotionTracker tracker(c);
+  int id = 0, merged_scans = 0;
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.1 * k;
+    const Vec3 centre = Vec3(3.3, -3.0, 0.0) + v * t;
+    PointCloud scan;
+    scan.stamp_s = t;
+    addRings(scan.points, centre, 0.3, 1.0, 3.0, 0.1);            // the mover
+    addRings(scan.points, Vec3(4.0, 0, 0), 0.45, 0.5, 6.0, 0.1);  // the trunk
+    tracker.update(scan, sensor);
+    if (clusterPoints(scan.points, sensor, c).size() == 1) ++merged_scans;
+    if (t < 0.55) continue;  // the velocity needs a short history first
+    // One mover all along: the trunk's track, which takes the merged cluster, keeps its own
+    // history, and does not follow the merged centroid (that made it a phantom mover).
+    const auto movers = tracker.movers();
+    ASSERT_EQ(movers.size(), 1u) << "at t = " << t;
+    if (id == 0) id = movers[0].id;
+    EXPECT_EQ(movers[0].id, id) << "at t = " << t;
+    EXPECT_LT(horizontalNorm(movers[0].centerAt(t) - centre), 0.6) << "at t = " << t;
+    EXPECT_NEAR(movers[0].velocity_mps.y(), 1.5, 0.4) << "at t = " << t;
+  }
+  EXPECT_GE(merged_scans, 5) << "the scene must merge the two for a while";
+}

@@ -103,9 +103,14 @@ MotionTracker::MotionTracker(MotionConfig config) : config_(std::move(config)) {
 void MotionTracker::fitVelocity(Track& track) const {
   track.velocity_valid = false;
   const double t_last = track.history.back().first;
-  // The velocity window is the newest part of the history (the turn fit may keep more).
+  // The velocity window is the newest part of the history (the turn fit may keep more), and at
+  // least three centroids over min_track_span_s: a mover seen again after coasting behind a
+  // trunk has only its new ones in the window, and without a velocity it was no mover for three
+  // scans (overtaking seed 42: the evasion called it passed, and it hit the vehicle).
   auto first = track.history.begin();
-  while (track.history.end() - first > 2 && t_last - first->first > config_.velocity_window_s) ++first;
+  while (track.history.end() - first > 3 && t_last - first->first > config_.velocity_window_s &&
+         t_last - std::next(first)->first >= config_.min_track_span_s)
+    ++first;
   const auto n = track.history.end() - first;
   if (n < 3) return;
   const double span = t_last - first->first;
@@ -173,14 +178,25 @@ void MotionTracker::update(const PointCloud& scan, const Vec3& sensor) {
     std::size_t track, cluster;
   };
   std::vector<Pair> pairs;
+  // The established tracks whose predicted centre lies within each cluster's radius, movers
+  // and static ones apart: a cluster covering both is a mover merged with a static object (a
+  // mover passing a trunk), its centroid lying between the two.
+  std::vector<std::vector<std::size_t>> covered_movers(clusters.size()), covered_static(clusters.size());
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const auto& [t_last, c_last] = tracks_[i].history.back();
     const Vec3 predicted =
         horizontal(c_last.centroid) +
         (tracks_[i].velocity_valid ? Vec3(tracks_[i].velocity * (t - t_last)) : Vec3::Zero());
+    // Established: a static track with a few centroids; a mover whose velocity comes from a
+    // full window (a young mover's is not worth coasting on: occluded seed 26).
+    const auto& h = tracks_[i].history;
+    const bool mover = isMover(tracks_[i]);
+    const bool established =
+        mover ? h.back().first - h.front().first >= config_.velocity_window_s - 1e-9 : h.size() >= 3;
     for (std::size_t j = 0; j < clusters.size(); ++j) {
       const double d = horizontalNorm(horizontal(clusters[j].centroid) - predicted);
       if (d < config_.association_gate_m) pairs.push_back({d, i, j});
+      if (d <= clusters[j].radius_m && established) (mover ? covered_movers : covered_static)[j].push_back(i);
     }
   }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
@@ -189,6 +205,25 @@ void MotionTracker::update(const PointCloud& scan, const Vec3& sensor) {
     if (track_used[p.track] || cluster_used[p.cluster]) continue;
     track_used[p.track] = cluster_used[p.cluster] = true;
     Track& tr = tracks_[p.track];
+    tr.last_seen_s = t;
+    // A mover merged with a static object: the merged centroid is neither's. Fed to the
+    // static track it made a trunk a phantom mover that then followed the real mover out with
+    // a velocity of neither (overtaking seed 49); fed to the mover's it slows the mover down
+    // to the pair's drift. Every track the cluster covers counts as seen and keeps its own
+    // history (the static one stays put, the mover is coasted along its motion), for up to
+    // coast_s since the mover's last own centroid.
+    const std::vector<std::size_t>& movers_in = covered_movers[p.cluster];
+    const std::vector<std::size_t>& static_in = covered_static[p.cluster];
+    if (!movers_in.empty() && !static_in.empty() &&
+        std::all_of(movers_in.begin(), movers_in.end(),
+                    [&](std::size_t i) { return t - tracks_[i].history.back().first <= config_.coast_s; })) {
+      for (const std::vector<std::size_t>* group : {&movers_in, &static_in})
+        for (std::size_t i : *group) {
+          tracks_[i].last_seen_s = t;
+          track_used[i] = true;
+        }
+      continue;
+    }
     tr.history.emplace_back(t, clusters[p.cluster]);
     const double keep_s =
         std::max(config_.velocity_window_s, config_.turn_model ? config_.turn_window_s : 0.0);
@@ -199,6 +234,7 @@ void MotionTracker::update(const PointCloud& scan, const Vec3& sensor) {
     if (!cluster_used[j]) {
       Track tr;
       tr.id = next_id_++;
+      tr.last_seen_s = t;
       tr.history.emplace_back(t, clusters[j]);
       tracks_.push_back(std::move(tr));
     }
@@ -208,7 +244,7 @@ void MotionTracker::update(const PointCloud& scan, const Vec3& sensor) {
   last_scan_s_ = t;
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [&](const Track& tr) {
-                                 const double unseen = t - tr.history.back().first;
+                                 const double unseen = t - tr.last_seen_s;
                                  return unseen > (tr.hidden
                                                       ? std::max(config_.coast_s, config_.track_timeout_s)
                                                       : config_.track_timeout_s);
@@ -246,6 +282,9 @@ bool MotionTracker::hiddenFromLidar(const Track& track, double t, const Vec3& se
   const double len2 = ray.squaredNorm();
   for (const Cluster& c : clusters) {
     const Vec3 q = horizontal(c.centroid);
+    // Merged into a cluster that overlaps where it should be (a mover passing a trunk: their
+    // points join one cluster whose centroid sits on the trunk, however far either is).
+    if (horizontalNorm(q - p) <= c.radius_m + r) return true;
     if (horizontalNorm(q - s) > d + r) continue;
     const double f = len2 > 0.0 ? std::clamp((q - s).dot(ray) / len2, 0.0, 1.0) : 0.0;
     if (horizontalNorm(q - (s + f * ray)) <= c.radius_m + r) return true;

@@ -7,11 +7,17 @@
 namespace mavplan::executive {
 
 namespace {
+// The plain body on the first stretch only when the vehicle already sits inside the margin (its
+// way out), as the estimator's conflict check has it. With the plain body there always, a
+// T_online whose first stretch grazed a trunk within the margin was free here and in conflict
+// there: each answered the other for 260 s, the vehicle standing still (group seed 8).
 bool freeOfTheMap(const Path3& path, const ObstacleQuery& map, const RobotBody& plain,
                   const RobotBody& inflated) {
+  if (path.size() < 2) return false;
+  const bool inside_margin = !map.isFree(path.front(), inflated);
   for (std::size_t i = 0; i + 1 < path.size(); ++i)
-    if (!map.isSegmentFree(path[i], path[i + 1], i == 0 ? plain : inflated)) return false;
-  return path.size() >= 2;
+    if (!map.isSegmentFree(path[i], path[i + 1], i == 0 && inside_margin ? plain : inflated)) return false;
+  return true;
 }
 }  // namespace
 

@@ -5,7 +5,9 @@
 //      26-connected components; the ground and wide clusters such as walls are dropped);
 //   2. MotionTracker: clusters of consecutive scans associated by nearest centroid; a track's
 //      velocity is the least-squares slope of its centroid over the last velocity_window_s, and
-//      a track moving faster than min_speed_mps is a mover;
+//      a track moving faster than min_speed_mps is a mover. A cluster covering the predicted
+//      centres of a mover and a static track is the two merged (a mover passing a trunk): both
+//      count as seen and keep their own histories (the mover is coasted), up to coast_s;
 //   3. predictMovers(): wraps a map snapshot so each mover also occupies the stretch it will
 //      sweep around the time the vehicle could get there (arrival time = distance from the
 //      vehicle / planning speed, with a slack that grows with the arrival time, up to
@@ -155,7 +157,8 @@ class MotionTracker {
     Vec3 velocity = Vec3::Zero();                    // at the last centroid's stamp
     bool velocity_valid = false;
     double yaw_rate = 0.0;
-    bool hidden = false;  // unseen in the latest scan where the lidar could not have seen it
+    bool hidden = false;       // unseen in the latest scan where the lidar could not have seen it
+    double last_seen_s = 0.0;  // in its own cluster or merged with others into one (update)
   };
   bool isMover(const Track& track) const;
   // Whether the lidar at `sensor` could have missed the track in a scan of `clusters`.

@@ -20,8 +20,9 @@ struct SpaceTimeInput {
 };
 
 // request.target (T_online, from request.start) when the map alone leaves it free for the body
-// inflated by the safety margin (the first stretch, the way out of a margin the vehicle may sit
-// in, for the plain body); else, with `plan_spatially`, the replanner's path on the map alone.
+// inflated by the safety margin (the first stretch, when the vehicle sits inside the margin,
+// for the plain body: its way out); else, with `plan_spatially`, the replanner's path on the
+// map alone.
 // That path, timed: an outcome with `profile` set, or unsolved with the reason.
 ReplanOutcome spaceTimeReplan(const Replanner& replanner, const SpaceTimeInput& in,
                               const MotionConfig& motion, const SpeedProfileLimits& limits,
