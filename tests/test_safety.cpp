@@ -1,6 +1,7 @@
 // The executive's pure parts, alone: the escape target and the closing-in test of the safety
 // layer (safety.hpp; the watchdog and the braking cap are in test_executive.cpp), and the
 // replan accounting (replan_tracker.hpp).
+#include <mavplan/executive/command_generator.hpp>
 #include <mavplan/executive/replan_tracker.hpp>
 #include <mavplan/executive/safety.hpp>
 #include <mavplan/world.hpp>
@@ -135,6 +136,73 @@ namespace {
 
 // The way back along the flown path is blocked (a wall right behind): another 1 m step that
 // is free, never one into the wall or down toward the (unmapped) ground.
+namespace {
+// A fail-safe escape flown in closed loop the way the executive flies it: at every command
+// (15 Hz) chooseEscape's point, followed by the controller at the escape speed, the vehicle
+// keeping its commands. The time until it has escapeClearM's clearance (infinity: not in
+// `limit_s`), and the least clearance on the way.
+struct EscapeRun {
+  double clear_after_s = std::numeric_limits<double>::infinity();
+  double least_m = std::numeric_limits<double>::infinity();
+};
+EscapeRun flyEscape(const ObstacleQuery& world, const RobotBody& body, Vec3 p, const Vec3& velocity,
+                    const std::deque<Vec3>& flown, bool by_motion, double limit_s) {
+  ControllerConfig controller;  // 2 m/s^2
+  CommandGenerator generator(controller);
+  const double dt = 1.0 / controller.command_rate_hz;
+  CommandInput cruise;  // up to speed first
+  cruise.position = p;
+  cruise.target = Vec3(p + velocity.normalized() * 100.0);
+  cruise.speed_limit_mps = velocity.norm();
+  Vec3 v = Vec3::Zero();
+  for (int i = 0; i < 60; ++i) v = generator.compute(cruise, dt).velocity_mps;
+  ExecutiveConfig config;  // fail-safe 0.2 m, escape at 0.5 m/s
+  EscapeRun run;
+  for (double t = 0.0; t <= limit_s; t += dt) {
+    const double c = world.clearance(p, body);
+    run.least_m = std::min(run.least_m, c);
+    if (c >= escapeClearM(config)) {
+      run.clear_after_s = t;
+      break;
+    }
+    EscapeMotion motion;
+    motion.velocity_mps = v;
+    motion.speed_mps = config.escape_speed_mps;
+    motion.accel_mps2 = controller.max_accel_mps2;
+    motion.clear_m = escapeClearM(config);
+    CommandInput in;
+    in.position = p;
+    in.target = chooseEscape(p, &world, flown, body, by_motion ? &motion : nullptr);
+    in.hold = !in.target;
+    in.speed_limit_mps =
+        in.target && by_motion ? escapeSpeed(motion, (*in.target - p).normalized()) : config.escape_speed_mps;
+    const Vec3 next_v = generator.compute(in, dt).velocity_mps;
+    p += 0.5 * (v + next_v) * dt;
+    v = next_v;
+  }
+  return run;
+}
+}  // namespace
+
+// The fail-safe caught a vehicle at 1.3 m/s in a gap between two trunks just wide enough for
+// its body and margin (lock-step campaign: four flights held 2-3 s, sliding from one trunk to
+// the other). Judged by how the vehicle flies them, the escape goes on out of the gap.
+TEST(ChooseEscape, OutOfANarrowGapByTheWayTheVehicleFliesNotBackAndForthBetweenItsSides) {
+  FclWorld world;
+  world.addBox(Vec3(0.4, 1.0, 2), Vec3(0.8, 0.8, 6));   // y in [0.6, 1.4]
+  world.addBox(Vec3(0.4, -1.0, 2), Vec3(0.8, 0.8, 6));  // y in [-1.4, -0.6]: a gap 1.2 m wide
+  const RobotBody body = RobotBody::sphere(0.3);
+  const Vec3 p(0.15, -0.15, 2.0);  // 0.15 m from the lower trunk: inside the fail-safe distance
+  const std::deque<Vec3> flown{Vec3(-2.0, 0, 2), Vec3(-1.0, 0, 2), Vec3(-0.2, -0.1, 2)};
+  ASSERT_LT(world.clearance(p, body), 0.2);
+  const EscapeRun by_motion = flyEscape(world, body, p, Vec3(1.3, 0.05, 0), flown, true, 5.0);
+  EXPECT_LT(by_motion.clear_after_s, 1.2);  // on out of the gap: 1.07 s
+  // Judged by 1 m steps alone, the escape braked and went back and forth across the gap: 2.93 s.
+  const EscapeRun by_step = flyEscape(world, body, p, Vec3(1.3, 0.05, 0), flown, false, 5.0);
+  EXPECT_GT(by_step.clear_after_s, 2.5);
+  EXPECT_GT(by_motion.least_m, 0.05);  // never closer than 0.1 m beyond where it started
+}
+
 TEST(ChooseEscape, WhenTheWayBackIsBlockedAnotherFreeStepIsTaken) {
   mavplan::FclWorld world;
   world.addBox(mavplan::Vec3(-0.8, 0, 2), mavplan::Vec3(0.4, 6, 6));  // behind: x in [-1, -0.6]

@@ -495,12 +495,19 @@ struct Executive::Impl {
   // Back away from the nearest obstacle at escape speed (safety.hpp: escapeTarget).
   // Only along a segment free for the body, or one that at least ends further from the
   // obstacles (safety.hpp: chooseEscape); else hold.
-  void publishEscape(const Vec3& p, const ObstacleQueryPtr& snapshot, const std::deque<Vec3>& flown) {
+  void publishEscape(const Vec3& p, const Vec3& velocity_mps, const ObstacleQueryPtr& snapshot,
+                     const std::deque<Vec3>& flown) {
     CommandTarget t;
-    if (const auto next = chooseEscape(p, snapshot.get(), flown, config.estimator.body)) {
+    EscapeMotion motion;
+    motion.velocity_mps = velocity_mps;
+    motion.speed_mps = config.escape_speed_mps;
+    motion.accel_mps2 = config.controller.max_accel_mps2;
+    motion.clear_m = escapeClearM(config);
+    if (const auto next = chooseEscape(p, snapshot.get(), flown, config.estimator.body, &motion)) {
       t.next = *next;
       t.hold = false;
-      t.speed_limit_mps = config.escape_speed_mps;
+      t.speed_limit_mps =
+          (*next - p).norm() > 1e-9 ? escapeSpeed(motion, (*next - p).normalized()) : config.escape_speed_mps;
     }
     target.put(t);
   }
@@ -762,7 +769,7 @@ struct Executive::Impl {
         publishEvasion(odom->pose.position, in.evasion->direction);
         return;
       case Command::Escape:
-        publishEscape(odom->pose.position, snapshot, loop.flown);
+        publishEscape(odom->pose.position, odom->velocity_mps, snapshot, loop.flown);
         return;
       case Command::Land:  // the mission has failed (apply() signalled its end)
         publishTarget(true);
@@ -781,7 +788,7 @@ struct Executive::Impl {
       if (loop.flown.size() > 40) loop.flown.pop_front();
     }
     if (d.command == Command::Backoff) {
-      publishEscape(p, snapshot, loop.flown);
+      publishEscape(p, odom->velocity_mps, snapshot, loop.flown);
       return;
     }
 

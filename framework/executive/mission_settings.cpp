@@ -81,7 +81,9 @@ const SettingTable<ExecutiveConfig>& executiveSettings() {
        "a mapped obstacle closer than this to the body: emergency stop, then back away along the flown path; "
        "must be below `safety_margin_m` (planned paths keep that margin, so a larger fail-safe would fire on "
        "them)"},
-      {"escape_speed_mps", &X::escape_speed_mps, "m/s", 0.01, 100, "speed of backing away"},
+      {"escape_speed_mps", &X::escape_speed_mps, "m/s", 0.01, 100,
+       "speed of the fail-safe escape and the back-off (an escape along the vehicle's own motion keeps its "
+       "speed if higher)"},
       {"escape_timeout_s", &X::escape_timeout_s, "s", 0.1, 1e5,
        "an escape that has not cleared the obstacle after this long (boxed in) fails the mission; the "
        "vehicle "

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace mavplan::executive {
 
@@ -72,11 +73,79 @@ std::optional<Vec3> escapeTarget(const Vec3& p, const ObstacleQuery* mapped, con
   return Vec3(p + dir.normalized());
 }
 
+double escapeSpeed(const EscapeMotion& motion, const Vec3& dir) {
+  return std::max(motion.speed_mps, motion.velocity_mps.dot(dir));
+}
+
+namespace {
+// The vehicle flying escape direction `dir` as the controller does (see EscapeMotion): the time
+// it first has clear_m of clearance (infinity: not within the horizon), and the least clearance
+// on the way there, sampled every 0.1 s.
+struct FlownEscape {
+  double clear_after_s = std::numeric_limits<double>::infinity();
+  double least_m = std::numeric_limits<double>::infinity();
+};
+FlownEscape flyEscape(const Vec3& p, const Vec3& dir, const ObstacleQuery& mapped, const RobotBody& body,
+                      const EscapeMotion& motion) {
+  FlownEscape out;
+  constexpr double kDt = 0.05;
+  const Vec3 wanted = dir * escapeSpeed(motion, dir);
+  Vec3 q = p, v = motion.velocity_mps;
+  for (int i = 1; i * kDt <= motion.horizon_s + 1e-9; ++i) {
+    Vec3 dv = wanted - v;
+    if (dv.norm() > motion.accel_mps2 * kDt) dv *= motion.accel_mps2 * kDt / dv.norm();
+    q += (v + 0.5 * dv) * kDt;
+    v += dv;
+    if (i % 2) continue;
+    const double c = mapped.clearance(q, body);
+    out.least_m = std::min(out.least_m, c);
+    if (c >= motion.clear_m) {
+      out.clear_after_s = i * kDt;
+      break;
+    }
+  }
+  return out;
+}
+
+// The soonest way clear (EscapeMotion), or none.
+std::optional<Vec3> soonestClear(const Vec3& p, const ObstacleQuery& mapped, const std::optional<Vec3>& hint,
+                                 const RobotBody& body, const EscapeMotion& motion, double here) {
+  const Vec3 preferred = hint ? Vec3((*hint - p).normalized()) : Vec3::Zero();
+  const double floor = std::max(0.0, std::min(here, motion.clear_m) - 0.1);
+  struct Way {
+    Vec3 dir;
+    double clear_after_s;
+  };
+  std::vector<Way> ways;
+  auto consider = [&](const Vec3& dir) {
+    const FlownEscape f = flyEscape(p, dir, mapped, body, motion);
+    if (std::isfinite(f.clear_after_s) && f.least_m >= floor && f.least_m > 0.0)
+      ways.push_back({dir, f.clear_after_s});
+  };
+  if (hint) consider(preferred);
+  for (int e = 0; e <= 1; ++e)
+    for (int k = 0; k < (e == 0 ? 16 : 8); ++k) {
+      const double az = k * 2.0 * M_PI / (e == 0 ? 16 : 8), el = e * M_PI / 4.0;
+      consider(Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)));
+    }
+  if (ways.empty()) return std::nullopt;
+  double soonest = std::numeric_limits<double>::infinity();
+  for (const Way& w : ways) soonest = std::min(soonest, w.clear_after_s);
+  const Way* best = nullptr;
+  for (const Way& w : ways)
+    if (w.clear_after_s <= soonest + 0.1 + 1e-9 && (!best || w.dir.dot(preferred) > best->dir.dot(preferred)))
+      best = &w;
+  return Vec3(p + best->dir);
+}
+}  // namespace
+
 std::optional<Vec3> chooseEscape(const Vec3& p, const ObstacleQuery* mapped, const std::deque<Vec3>& flown,
-                                 const RobotBody& body) {
+                                 const RobotBody& body, const EscapeMotion* motion) {
   const std::optional<Vec3> first = escapeTarget(p, mapped, flown);
   if (!mapped) return first;
   const double here = mapped->clearance(p, body);
+  if (motion && here < motion->clear_m && p.allFinite() && motion->velocity_mps.allFinite())
+    if (auto soonest = soonestClear(p, *mapped, first, body, *motion, here)) return soonest;
   auto acceptable = [&](const Vec3& q) {
     return q.allFinite() && (mapped->isSegmentFree(p, q, body) || mapped->clearance(q, body) > here + 0.05);
   };
@@ -96,6 +165,8 @@ std::optional<Vec3> chooseEscape(const Vec3& p, const ObstacleQuery* mapped, con
     }
   return best;
 }
+
+double escapeClearM(const ExecutiveConfig& config) { return 1.5 * config.fail_safe_distance_m + 0.1; }
 
 bool closingIn(double last_clearance_m, double clearance_m, double dt_s, double own_speed_mps,
                double time_to_contact_s) {

@@ -91,7 +91,7 @@ void takeAnswer(Draft& draft, const ReplanAnswer& answer, double now_s) {
 
 // The fail-safe's exit: some room beyond the fail-safe distance (hysteresis).
 bool clearAgain(const CycleInputs& in, const ExecutiveConfig& config) {
-  return in.has_odometry && in.clearance_m >= 1.5 * config.fail_safe_distance_m + 0.1;
+  return in.has_odometry && in.clearance_m >= escapeClearM(config);
 }
 
 // Hovering: resume once the retry wait is over and T_online is free.

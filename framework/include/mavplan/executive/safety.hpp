@@ -54,8 +54,32 @@ std::optional<Vec3> escapeTarget(const Vec3& p, const ObstacleQuery* mapped, con
 // least ends further from the obstacles: a vehicle already touching one has no free segment),
 // else the best of 1 m steps in 16 horizontal and 8 upward directions by clearance at the end
 // (never down: the ground is not in the map). None when no step is free or improves: hold.
+//
+// With `motion` and the vehicle inside escapeClearM, each of those directions (and escapeTarget's)
+// is flown in simulation the way the controller flies the command: from the vehicle's velocity,
+// turning toward escapeSpeed at its acceleration. The one that gets clear soonest is taken,
+// among those never coming more than 0.1 m closer to the map than now (nor touching it); within
+// 0.1 s of the soonest, the one nearest escapeTarget's direction. None gets clear within the
+// horizon: the rule above. Judging a direction only by where a 1 m step ends sent a vehicle
+// caught in a gap between two trunks back and forth across it, 2-3 s in the fail-safe, where
+// going on out of the gap takes about 1 s (lock-step campaign, four flights, docs/campaign.md).
+struct EscapeMotion {
+  Vec3 velocity_mps = Vec3::Zero();
+  double speed_mps = 0.5;   // ExecutiveConfig::escape_speed_mps
+  double accel_mps2 = 2.0;  // ControllerConfig::max_accel_mps2
+  double clear_m = 0.4;     // escapeClearM: the clearance that ends the escape
+  double horizon_s = 3.0;
+};
+// The speed an escape in unit direction `dir` is flown at: the escape speed, or the vehicle's
+// own speed along `dir` when that is higher (a vehicle caught in a gap it was flying through
+// goes on out of it rather than braking inside it and crawling out).
+double escapeSpeed(const EscapeMotion& motion, const Vec3& dir);
 std::optional<Vec3> chooseEscape(const Vec3& p, const ObstacleQuery* mapped, const std::deque<Vec3>& flown,
-                                 const RobotBody& body);
+                                 const RobotBody& body, const EscapeMotion* motion = nullptr);
+
+// The clearance from mapped obstacles at which a fail-safe escape is over: 1.5 x
+// fail_safe_distance_m + 0.1 m, room enough that the replan from there does not start inside it.
+double escapeClearM(const ExecutiveConfig& config);
 
 // A mapped obstacle closing in faster than the vehicle's own speed explains (a mover the
 // tracker missed), due to touch within time_to_contact_s: clearance went from
