@@ -492,22 +492,33 @@ struct Executive::Impl {
                       config.controller.max_speed_mps);
   }
 
-  // Back away from the nearest obstacle at escape speed (safety.hpp: escapeTarget).
-  // Only along a segment free for the body, or one that at least ends further from the
-  // obstacles (safety.hpp: chooseEscape); else hold.
+  // The fail-safe escape (safety.hpp: chooseEscape with the vehicle's motion); none: hold.
   void publishEscape(const Vec3& p, const Vec3& velocity_mps, const ObstacleQueryPtr& snapshot,
                      const std::deque<Vec3>& flown) {
-    CommandTarget t;
     EscapeMotion motion;
     motion.velocity_mps = velocity_mps;
     motion.speed_mps = config.escape_speed_mps;
+    motion.max_speed_mps = config.controller.max_speed_mps;
     motion.accel_mps2 = config.controller.max_accel_mps2;
     motion.clear_m = escapeClearM(config);
-    if (const auto next = chooseEscape(p, snapshot.get(), flown, config.estimator.body, &motion)) {
+    motion.fail_safe_m = config.fail_safe_distance_m;
+    CommandTarget t;
+    if (const auto step = chooseEscape(p, snapshot.get(), flown, config.estimator.body, motion)) {
+      t.next = step->target;
+      t.hold = false;
+      t.speed_limit_mps = step->speed_mps;
+    }
+    target.put(t);
+  }
+
+  // The back-off after failed replans: 1 m steps back along the flown path at escape speed, or
+  // one that at least ends further from the obstacles (safety.hpp: chooseEscape); else hold.
+  void publishBackoff(const Vec3& p, const ObstacleQueryPtr& snapshot, const std::deque<Vec3>& flown) {
+    CommandTarget t;
+    if (const auto next = chooseEscape(p, snapshot.get(), flown, config.estimator.body)) {
       t.next = *next;
       t.hold = false;
-      t.speed_limit_mps =
-          (*next - p).norm() > 1e-9 ? escapeSpeed(motion, (*next - p).normalized()) : config.escape_speed_mps;
+      t.speed_limit_mps = config.escape_speed_mps;
     }
     target.put(t);
   }
@@ -788,7 +799,7 @@ struct Executive::Impl {
       if (loop.flown.size() > 40) loop.flown.pop_front();
     }
     if (d.command == Command::Backoff) {
-      publishEscape(p, odom->velocity_mps, snapshot, loop.flown);
+      publishBackoff(p, snapshot, loop.flown);
       return;
     }
 

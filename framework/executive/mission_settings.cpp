@@ -78,12 +78,13 @@ const SettingTable<ExecutiveConfig>& executiveSettings() {
        "first conflict is further than `keep_flying_min_distance_m`"},
       {"keep_flying_min_distance_m", &X::keep_flying_min_distance_m, "m", 0.01, 1e3, "see above"},
       {"fail_safe_distance_m", &X::fail_safe_distance_m, "m", 0.0, 100,
-       "a mapped obstacle closer than this to the body: emergency stop, then back away along the flown path; "
+       "a mapped obstacle closer than this to the body: the fail-safe escape, the soonest way clear as the "
+       "vehicle flies it; "
        "must be below `safety_margin_m` (planned paths keep that margin, so a larger fail-safe would fire on "
        "them)"},
       {"escape_speed_mps", &X::escape_speed_mps, "m/s", 0.01, 100,
        "speed of the fail-safe escape and the back-off (an escape along the vehicle's own motion keeps its "
-       "speed if higher)"},
+       "own speed if higher, up to `controller.max_speed_mps`, where it can still stop clear)"},
       {"escape_timeout_s", &X::escape_timeout_s, "s", 0.1, 1e5,
        "an escape that has not cleared the obstacle after this long (boxed in) fails the mission; the "
        "vehicle "

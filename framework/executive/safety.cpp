@@ -73,79 +73,148 @@ std::optional<Vec3> escapeTarget(const Vec3& p, const ObstacleQuery* mapped, con
   return Vec3(p + dir.normalized());
 }
 
+namespace {
+// The speed an escape along unit `dir` is flown at (EscapeMotion).
 double escapeSpeed(const EscapeMotion& motion, const Vec3& dir) {
-  return std::max(motion.speed_mps, motion.velocity_mps.dot(dir));
+  const double own = motion.velocity_mps.allFinite() ? motion.velocity_mps.dot(dir) : 0.0;
+  return std::min(std::max(motion.speed_mps, own), std::max(motion.speed_mps, motion.max_speed_mps));
 }
 
-namespace {
-// The vehicle flying escape direction `dir` as the controller does (see EscapeMotion): the time
-// it first has clear_m of clearance (infinity: not within the horizon), and the least clearance
-// on the way there, sampled every 0.1 s.
-struct FlownEscape {
-  double clear_after_s = std::numeric_limits<double>::infinity();
-  double least_m = std::numeric_limits<double>::infinity();
+// The vehicle's state in simulation, and the clearance where last sampled.
+struct Flight {
+  Vec3 q = Vec3::Zero(), v = Vec3::Zero(), sampled = Vec3::Zero();
+  double t = 0.0;
 };
-FlownEscape flyEscape(const Vec3& p, const Vec3& dir, const ObstacleQuery& mapped, const RobotBody& body,
-                      const EscapeMotion& motion) {
-  FlownEscape out;
-  constexpr double kDt = 0.05;
+constexpr double kStepS = 0.05;  // simulation step; the map is sampled every second one
+
+// One step toward velocity `goal_v` at the acceleration limit (`answer` false: the lag, the
+// velocity held).
+void step(Flight& f, const Vec3& goal_v, bool answer, double accel_mps2) {
+  Vec3 dv = answer ? Vec3(goal_v - f.v) : Vec3::Zero();
+  if (dv.norm() > accel_mps2 * kStepS) dv *= accel_mps2 * kStepS / dv.norm();
+  f.q += (f.v + 0.5 * dv) * kStepS;
+  f.v += dv;
+  f.t += kStepS;
+}
+
+// The clearance at f.q, checking the segment flown since the last sample (negative: touched).
+double sample(Flight& f, const ObstacleQuery& mapped, const RobotBody& body) {
+  if (!mapped.isSegmentFree(f.sampled, f.q, body)) return -1.0;
+  f.sampled = f.q;
+  return mapped.clearance(f.q, body);
+}
+
+// The escape along `dir` flown on from `start` (the end of the response lag, shared by every
+// direction): when the vehicle first has clear_m (sampled every 0.1 s), or infinity when it
+// does not get there before `give_up_s`, or comes below `floor` on the way, or once clear
+// cannot brake to a stop (the lag again first) keeping fail_safe_m.
+double clearAfterS(const Flight& start, const Vec3& dir, const ObstacleQuery& mapped, const RobotBody& body,
+                   const EscapeMotion& motion, double floor, double horizon_s, double give_up_s) {
+  constexpr double kNever = std::numeric_limits<double>::infinity();
   const Vec3 wanted = dir * escapeSpeed(motion, dir);
-  Vec3 q = p, v = motion.velocity_mps;
-  for (int i = 1; i * kDt <= motion.horizon_s + 1e-9; ++i) {
-    Vec3 dv = wanted - v;
-    if (dv.norm() > motion.accel_mps2 * kDt) dv *= motion.accel_mps2 * kDt / dv.norm();
-    q += (v + 0.5 * dv) * kDt;
-    v += dv;
-    if (i % 2) continue;
-    const double c = mapped.clearance(q, body);
-    out.least_m = std::min(out.least_m, c);
-    if (c >= motion.clear_m) {
-      out.clear_after_s = i * kDt;
-      break;
+  Flight f = start;
+  double clear_after = kNever;
+  for (int i = 1; f.t < horizon_s - 1e-9; ++i) {
+    const bool braking = f.t > clear_after + motion.response_lag_s - 1e-9;
+    step(f, braking ? Vec3::Zero() : wanted, !std::isfinite(clear_after) || braking, motion.accel_mps2);
+    const bool stopped = braking && f.v.norm() <= 1e-9;
+    if (i % 2 && !stopped) continue;
+    const double c = sample(f, mapped, body);
+    if (std::isfinite(clear_after)) {
+      if (c < std::min(motion.fail_safe_m, motion.clear_m)) return kNever;
+      if (stopped) return clear_after;
+    } else {
+      if (c < floor || c < 0.0) return kNever;
+      if (c >= motion.clear_m)
+        clear_after = f.t;
+      else if (f.t > give_up_s)
+        return kNever;  // a sooner way is already known
     }
   }
-  return out;
+  return kNever;  // not clear, or not stopped, within the horizon
 }
 
 // The soonest way clear (EscapeMotion), or none.
-std::optional<Vec3> soonestClear(const Vec3& p, const ObstacleQuery& mapped, const std::optional<Vec3>& hint,
-                                 const RobotBody& body, const EscapeMotion& motion, double here) {
+std::optional<EscapeStep> soonestClear(const Vec3& p, const ObstacleQuery& mapped,
+                                       const std::optional<Vec3>& hint, const RobotBody& body,
+                                       const EscapeMotion& motion, double here) {
+  // The lag first: the same for every direction. If the vehicle touches during it, or is
+  // already clear at its end, there is nothing to choose between here.
+  Flight lagged;
+  lagged.q = lagged.sampled = p;
+  lagged.v = motion.velocity_mps;
+  double at_lag_end = here;
+  for (int i = 1; lagged.t < motion.response_lag_s - 1e-9; ++i) {
+    step(lagged, Vec3::Zero(), false, motion.accel_mps2);
+    if (i % 2) continue;
+    at_lag_end = sample(lagged, mapped, body);
+    if (at_lag_end < 0.0) return std::nullopt;
+  }
+  if (lagged.t > 0.0) at_lag_end = sample(lagged, mapped, body);
+  if (at_lag_end < 0.0 || at_lag_end >= motion.clear_m) return std::nullopt;
+  // Never more than 0.1 m closer than where the vehicle is when it starts to answer.
+  const double floor = std::max(0.0, std::min(at_lag_end, motion.clear_m) - 0.1);
+  // Long enough to clear and to stop from the top speed, with the lag twice.
+  const double horizon_s = std::max(
+      motion.horizon_s, 2.0 * motion.response_lag_s + 2.0 + motion.max_speed_mps / motion.accel_mps2);
+
   const Vec3 preferred = hint ? Vec3((*hint - p).normalized()) : Vec3::Zero();
-  const double floor = std::max(0.0, std::min(here, motion.clear_m) - 0.1);
-  struct Way {
-    Vec3 dir;
-    double clear_after_s;
-  };
-  std::vector<Way> ways;
-  auto consider = [&](const Vec3& dir) {
-    const FlownEscape f = flyEscape(p, dir, mapped, body, motion);
-    if (std::isfinite(f.clear_after_s) && f.least_m >= floor && f.least_m > 0.0)
-      ways.push_back({dir, f.clear_after_s});
-  };
-  if (hint) consider(preferred);
+  std::vector<Vec3> dirs;
+  if (motion.velocity_mps.head<2>().norm() > 1e-6)  // first: on along the vehicle's motion
+    dirs.push_back(Vec3(motion.velocity_mps.x(), motion.velocity_mps.y(), 0.0).normalized());
+  if (hint) dirs.push_back(preferred);
   for (int e = 0; e <= 1; ++e)
     for (int k = 0; k < (e == 0 ? 16 : 8); ++k) {
       const double az = k * 2.0 * M_PI / (e == 0 ? 16 : 8), el = e * M_PI / 4.0;
-      consider(Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)));
+      dirs.push_back(Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)));
     }
-  if (ways.empty()) return std::nullopt;
+  struct Way {
+    Vec3 dir;
+    double clear_after_s, change_mps;
+  };
+  std::vector<Way> ways;
   double soonest = std::numeric_limits<double>::infinity();
-  for (const Way& w : ways) soonest = std::min(soonest, w.clear_after_s);
+  for (const Vec3& dir : dirs) {
+    const double after = clearAfterS(lagged, dir, mapped, body, motion, floor, horizon_s, soonest + 0.1);
+    if (!std::isfinite(after)) continue;
+    ways.push_back({dir, after, (dir * escapeSpeed(motion, dir) - lagged.v).norm()});
+    soonest = std::min(soonest, after);
+  }
+  // Among the ways about as soon: those needing about the least change of velocity (a vehicle
+  // already going a way out keeps going, rather than switching between ways its momentum makes
+  // equal), and of those the nearest escapeTarget's direction.
+  double least_change = std::numeric_limits<double>::infinity();
+  for (const Way& w : ways)
+    if (w.clear_after_s <= soonest + 0.1 + 1e-9) least_change = std::min(least_change, w.change_mps);
   const Way* best = nullptr;
   for (const Way& w : ways)
-    if (w.clear_after_s <= soonest + 0.1 + 1e-9 && (!best || w.dir.dot(preferred) > best->dir.dot(preferred)))
+    if (w.clear_after_s <= soonest + 0.1 + 1e-9 &&
+        w.change_mps <= least_change + 0.25 * motion.speed_mps + 1e-9 &&
+        (!best || w.dir.dot(preferred) > best->dir.dot(preferred)))
       best = &w;
-  return Vec3(p + best->dir);
+  if (!best) return std::nullopt;
+  return EscapeStep{p + best->dir, escapeSpeed(motion, best->dir)};
 }
 }  // namespace
 
+std::optional<EscapeStep> chooseEscape(const Vec3& p, const ObstacleQuery* mapped,
+                                       const std::deque<Vec3>& flown, const RobotBody& body,
+                                       const EscapeMotion& motion) {
+  if (mapped && p.allFinite() && motion.velocity_mps.allFinite()) {
+    const double here = mapped->clearance(p, body);
+    if (here > 0.0 && here < motion.clear_m)
+      if (auto soonest = soonestClear(p, *mapped, escapeTarget(p, mapped, flown), body, motion, here))
+        return soonest;
+  }
+  if (const auto step = chooseEscape(p, mapped, flown, body)) return EscapeStep{*step, motion.speed_mps};
+  return std::nullopt;
+}
+
 std::optional<Vec3> chooseEscape(const Vec3& p, const ObstacleQuery* mapped, const std::deque<Vec3>& flown,
-                                 const RobotBody& body, const EscapeMotion* motion) {
+                                 const RobotBody& body) {
   const std::optional<Vec3> first = escapeTarget(p, mapped, flown);
   if (!mapped) return first;
   const double here = mapped->clearance(p, body);
-  if (motion && here < motion->clear_m && p.allFinite() && motion->velocity_mps.allFinite())
-    if (auto soonest = soonestClear(p, *mapped, first, body, *motion, here)) return soonest;
   auto acceptable = [&](const Vec3& q) {
     return q.allFinite() && (mapped->isSegmentFree(p, q, body) || mapped->clearance(q, body) > here + 0.05);
   };

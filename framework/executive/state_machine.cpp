@@ -126,9 +126,9 @@ Decision step(const FsmMemory& memory, const CycleInputs& in, const ExecutiveCon
     if (draft.state() == ExecState::Evading)
       draft.enter(in.request_in_flight ? ExecState::Replanning : ExecState::Following, "mover passed");
   }
-  // 2b. The fail-safe: stop, then back away from the nearest obstacle (hovering next to a trunk
-  // would never clear, and a moving obstacle would hit a vehicle that only hovers). Resume only
-  // with some room, through a replan from where it stopped.
+  // 2b. The fail-safe: get clear of the mapped obstacles (safety.hpp: chooseEscape; hovering
+  // next to a trunk would never clear, and a moving obstacle would hit a vehicle that only
+  // hovers). Resume only with some room, through a replan from where it stopped.
   if (in.verdict == WatchdogVerdict::FailSafe) {
     if (draft.state() != ExecState::EmergencyStop)
       draft.enter(ExecState::EmergencyStop,

@@ -50,32 +50,53 @@ double brakingSpeedLimit(const Vec3& p, const Vec3& next, const ObstacleQuery& m
 // `flown`: recent positions, oldest first.
 std::optional<Vec3> escapeTarget(const Vec3& p, const ObstacleQuery* mapped, const std::deque<Vec3>& flown);
 
-// The escape actually flown: escapeTarget's point if the way there is free for `body` (or at
-// least ends further from the obstacles: a vehicle already touching one has no free segment),
-// else the best of 1 m steps in 16 horizontal and 8 upward directions by clearance at the end
-// (never down: the ground is not in the map). None when no step is free or improves: hold.
-//
-// With `motion` and the vehicle inside escapeClearM, each of those directions (and escapeTarget's)
-// is flown in simulation the way the controller flies the command: from the vehicle's velocity,
-// turning toward escapeSpeed at its acceleration. The one that gets clear soonest is taken,
-// among those never coming more than 0.1 m closer to the map than now (nor touching it); within
-// 0.1 s of the soonest, the one nearest escapeTarget's direction. None gets clear within the
-// horizon: the rule above. Judging a direction only by where a 1 m step ends sent a vehicle
-// caught in a gap between two trunks back and forth across it, 2-3 s in the fail-safe, where
-// going on out of the gap takes about 1 s (lock-step campaign, four flights, docs/campaign.md).
-struct EscapeMotion {
-  Vec3 velocity_mps = Vec3::Zero();
-  double speed_mps = 0.5;   // ExecutiveConfig::escape_speed_mps
-  double accel_mps2 = 2.0;  // ControllerConfig::max_accel_mps2
-  double clear_m = 0.4;     // escapeClearM: the clearance that ends the escape
-  double horizon_s = 3.0;
-};
-// The speed an escape in unit direction `dir` is flown at: the escape speed, or the vehicle's
-// own speed along `dir` when that is higher (a vehicle caught in a gap it was flying through
-// goes on out of it rather than braking inside it and crawling out).
-double escapeSpeed(const EscapeMotion& motion, const Vec3& dir);
+// The 1 m step of an escape or back-off: escapeTarget's point if the way there is free for
+// `body` (or at least ends further from the obstacles: a vehicle already touching one has no
+// free segment), else the best of 1 m steps in 16 horizontal and 8 upward directions by
+// clearance at the end (never down: the ground is not in the map). None when no step is free
+// or improves: hold. Flown at the escape speed.
 std::optional<Vec3> chooseEscape(const Vec3& p, const ObstacleQuery* mapped, const std::deque<Vec3>& flown,
-                                 const RobotBody& body, const EscapeMotion* motion = nullptr);
+                                 const RobotBody& body);
+
+// How the vehicle answers a fail-safe escape command, for judging escape directions by the
+// way it flies them rather than by where a 1 m step ends. The latter sent a vehicle caught in
+// a gap between two trunks back and forth across it for 2-3 s. Going on out of the gap takes
+// about 1 s (lock-step campaign, four flights, docs/campaign.md).
+struct EscapeMotion {
+  Vec3 velocity_mps = Vec3::Zero();  // the vehicle's, now
+  double speed_mps = 0.5;            // ExecutiveConfig::escape_speed_mps
+  double max_speed_mps = 2.0;        // ControllerConfig::max_speed_mps
+  double accel_mps2 = 2.0;           // ControllerConfig::max_accel_mps2
+  // The vehicle keeps its velocity this long before it answers: up to one estimator cycle and
+  // one command period (0.12 s at 20 and 15 Hz) and the autopilot's own response (the
+  // simulator's vehicle: a first-order lag of 0.25 s), 0.37 s in all.
+  double response_lag_s = 0.37;
+  double clear_m = 0.4;      // escapeClearM: the clearance that ends the escape
+  double fail_safe_m = 0.2;  // ExecutiveConfig::fail_safe_distance_m: kept while stopping
+  double horizon_s = 4.0;    // at least; longer when stopping from max_speed_mps needs it
+};
+struct EscapeStep {
+  Vec3 target = Vec3::Zero();  // 1 m out
+  double speed_mps = 0.0;      // to fly toward it at
+};
+// The fail-safe escape. The response lag is flown first, the same for every direction; if the
+// vehicle touches the map in it or is clear at its end, the 1 m rule decides. Otherwise each
+// of the 1 m rule's directions, escapeTarget's and the vehicle's own is flown on in simulation:
+//   - from the vehicle's velocity, turning toward the escape speed at the controller's
+//     acceleration;
+//   - along the vehicle's own motion, at its own speed along that direction when higher, up to
+//     max_speed_mps: a vehicle caught in a gap it was flying through goes on out of it rather
+//     than braking inside it and crawling out;
+//   - once clear, the lag again and then braking to a stop, keeping fail_safe_m: the hover
+//     that follows, or room to stop at least.
+// Every step is checked as a segment free for `body`, and the run never comes more than 0.1 m
+// closer to the map than at the end of the lag. Of the directions clear within 0.1 s of the
+// soonest, those needing about the least change of velocity (within a quarter of the escape
+// speed) are kept, and of those the one nearest escapeTarget's direction is taken. With none,
+// the 1 m rule at the escape speed.
+std::optional<EscapeStep> chooseEscape(const Vec3& p, const ObstacleQuery* mapped,
+                                       const std::deque<Vec3>& flown, const RobotBody& body,
+                                       const EscapeMotion& motion);
 
 // The clearance from mapped obstacles at which a fail-safe escape is over: 1.5 x
 // fail_safe_distance_m + 0.1 m, room enough that the replan from there does not start inside it.
