@@ -221,6 +221,34 @@ TEST(MotionTracker, PredictionBlocksWhereTheMoverWillBeWhenTheVehicleArrives) {
   EXPECT_EQ(predictMovers(base, {}, Vec3::Zero(), 0.0, c), base);
 }
 
+// A map that counts the bodies it was asked to prepare and offers an occupancy grid.
+class PreparedQuery final : public ObstacleQuery {
+ public:
+  bool isFree(const Vec3&, const RobotBody&) const override { return true; }
+  bool isSegmentFree(const Vec3&, const Vec3&, const RobotBody&) const override { return true; }
+  double clearance(const Vec3&, const RobotBody&) const override { return 1e9; }
+  std::optional<NearestObstacle> nearestObstacle(const Vec3&) const override { return std::nullopt; }
+  std::vector<Vec3> obstaclesWithin(const Vec3&, double) const override { return {}; }
+  void prepare(const RobotBody& body) const override { prepared.push_back(body.boundingRadius()); }
+  std::optional<BodyOccupancyGrid> occupancyGrid(const RobotBody&) const override {
+    return BodyOccupancyGrid{};
+  }
+  double resolution_m() const override { return 0.1; }
+  mutable std::vector<double> prepared;
+};
+
+TEST(MotionTracker, ThePredictionPreparesTheMapButKeepsItsGridToItself) {
+  const auto base = std::make_shared<PreparedQuery>();
+  const auto q =
+      predictMovers(base, {mover(Vec3(4, -2, 2), Vec3(0, 1, 0))}, Vec3(0, 0, 2), 0.0, fixedWindow());
+  ASSERT_NE(q, base);
+  q->prepare(RobotBody::sphere(0.3));
+  ASSERT_EQ(base->prepared.size(), 1u);
+  EXPECT_DOUBLE_EQ(base->prepared[0], 0.3);
+  // The map's grid has no movers in it: a planner reading it would fly through them.
+  EXPECT_FALSE(q->occupancyGrid(RobotBody::sphere(0.3)).has_value());
+}
+
 TEST(MotionTracker, SegmentsAreTimedAlongTheirLength) {
   const MotionConfig c = fixedWindow();
   const auto base = std::make_shared<HalfPlaneQuery>();

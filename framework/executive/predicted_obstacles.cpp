@@ -103,6 +103,9 @@ class PredictedQuery final : public ObstacleQuery {
     }
     return out;
   }
+  // The map's per-body structures (a voxel snapshot's dilated grids) are built now, as for the
+  // bare map. Its occupancyGrid is not passed on: that grid knows nothing of the movers.
+  void prepare(const RobotBody& body) const override { base_->prepare(body); }
   double resolution_m() const override { return base_->resolution_m(); }
 
  private:
