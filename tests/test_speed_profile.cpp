@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "speed_profile_limits.hpp"
+
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -35,15 +37,7 @@ MotionConfig motion() {
   return c;
 }
 
-SpeedProfileLimits limits() {
-  SpeedProfileLimits l;
-  l.max_speed_mps = 1.5;
-  l.max_accel_mps2 = 1.0;
-  l.step_s = 0.2;
-  l.margin_m = 0.6;
-  l.max_time_s = 10.0;
-  return l;
-}
+SpeedProfileLimits limits() { return testProfileLimits(); }
 
 const Path3 kLine{{0, 0, 2}, {10, 0, 2}};
 

@@ -9,6 +9,7 @@ add_library(mavplan_executive SHARED
   speed_cap.cpp
   speed_profile.cpp
   space_time.cpp
+  retreat.cpp
   mover_mask.cpp
   state_machine.cpp
   replan_tracker.cpp

@@ -120,6 +120,7 @@ struct Executive::Impl {
     if (!replanner) throw std::invalid_argument("executive: no replanner");
     if (!processor) processor = transformToWorld;
     config.validate();
+    config.estimator.avoid_zone_ends_at_cusp = config.motion.enabled && config.motion.space_time_retreat;
     viewer = dynamic_cast<FlightViewer*>(drone.get());
     estimator.emplace(waypoints, config.estimator);  // validates the waypoints
     clock = drone->clock();
@@ -203,7 +204,8 @@ struct Executive::Impl {
   // The schedule of the space-time plan being flown (null: none), what it has done, and the last
   // published speed limit. Estimator thread.
   std::shared_ptr<const SpeedProfile> timed_plan;
-  std::size_t timed_replans = 0;
+  bool timed_retreat = false;  // timed_plan is a retreat's way to its waiting place (space_time.hpp)
+  std::size_t timed_replans = 0, retreat_replans = 0;
   double waited_s = 0.0;
   double last_speed_limit_mps = 0.0;
 
@@ -365,7 +367,11 @@ struct Executive::Impl {
     std::optional<ReplanOutcome> waiting;  // a timed plan too slow to take before the planner is asked
     if (job.space_time && mode == "first") {
       ReplanOutcome timed = spaceTimeReplan(replanner, *job.space_time, config.motion, limits, false);
-      if (timed.solved) {
+      if (timed.solved && timed.retreat) {
+        // Going back is the last resort: a way round first, briefly.
+        timed_first = "space-time: " + timed.solved_by + " (no way round)";
+        waiting = std::move(timed);
+      } else if (timed.solved) {
         // How much later than at full speed it gets to the end (a plan that stops short: at the
         // least, going on at once when it ends).
         const SpeedProfile& p = *timed.profile;
@@ -381,7 +387,9 @@ struct Executive::Impl {
       }
     }
     ReplanRequest request = job.request;
-    if (waiting) request.time_limit_s = config.motion.space_time_detour_limit_s;
+    if (waiting)
+      request.time_limit_s = waiting->retreat ? config.motion.space_time_retreat_detour_limit_s
+                                              : config.motion.space_time_detour_limit_s;
     ReplanOutcome outcome = replanner(request, job.snapshot);
     if (outcome.solved && !timed_first.empty()) outcome.message = timed_first;  // why not timed
     if (!outcome.solved && waiting) {  // no way round: wait after all
@@ -462,6 +470,11 @@ struct Executive::Impl {
           *p, {c.max_speed_mps, c.max_accel_mps2, c.max_lateral_accel_mps2, c.turn_lead_s}, velocity);
     }
     t.next = estimator->next();
+    // On a retreat the estimator's next point may already be on the way back (it is popped
+    // delta_m early): the target leads the schedule along the way to the waiting place instead,
+    // and comes to rest there with it.
+    if (timed_plan && timed_retreat)
+      t.next = timed_plan->pointAt(std::min(timed_plan->arcAt(clock->now_s()) + 1.0, timed_plan->length()));
     if (p && mapped && t.next && config.clearance_brake_mps2 > 0.0)
       t.speed_limit_mps = std::min(
           t.speed_limit_mps, brakingSpeedLimit(*p, *t.next, *mapped, config.estimator.body,
@@ -616,7 +629,9 @@ struct Executive::Impl {
     if (answer.applied && viewer) unshown_projected = outcome.path;
     if (answer.applied) {
       timed_plan = outcome.profile;  // a spatial plan ends any schedule
+      timed_retreat = outcome.retreat;
       timed_replans += outcome.profile ? 1 : 0;
+      retreat_replans += outcome.retreat ? 1 : 0;
     }
     if (answer.applied)
       event("replan",
@@ -634,7 +649,7 @@ struct Executive::Impl {
   // A new conflict: the request goes to the planner with the map it was found in.
   void postRequest(const EstimatorUpdate& update, const ObstacleQueryPtr& mapped,
                    const ObstacleQueryPtr& checked, std::vector<MovingObstacle> tracked, const Vec3& p,
-                   const Vec3& velocity, double now) {
+                   const Vec3& velocity, double now, const std::deque<Vec3>& trail) {
     replans.posted(*update.request, WallClock::now());
     event("conflict", "obstacle " + std::to_string(update.conflict_distance_m) + " m ahead on T_online (" +
                           conflictCause(update, *mapped) + "); request " +
@@ -655,6 +670,14 @@ struct Executive::Impl {
                            along.norm() > 1e-9 ? std::max(0.0, velocity.dot(along.normalized())) : 0.0,
                            config.estimator.body,
                            config.estimator.safety_margin_m};
+        if (config.motion.space_time_retreat) {
+          space_time->behind.push_back(p);
+          for (auto it = trail.rbegin(); it != trail.rend(); ++it)
+            if ((*it - p).norm() > 0.1) space_time->behind.push_back(*it);
+          space_time->velocity_mps = velocity;
+          space_time->brake_mps2 = config.controller.max_accel_mps2;
+          space_time->known_m = config.estimator.obs_avoid_distance_m;
+        }
       }
       plan_snapshot =
           predictMovers(mapped, std::move(tracked), p, now, config.motion, config.motion.plan_margin_m);
@@ -669,6 +692,7 @@ struct Executive::Impl {
     double next_progress = 0.0;
     FsmMemory memory;
     std::deque<Vec3> flown;  // recent positions, 0.25 m apart, for the escape direction
+    std::deque<Vec3> trail;  // the way back for a space-time retreat (recordTrail)
     double last_clearance = std::numeric_limits<double>::infinity(), last_clearance_s = 0.0;
   };
   EstimatorWork estimatorWork() const {
@@ -798,6 +822,7 @@ struct Executive::Impl {
       loop.flown.push_back(p);
       if (loop.flown.size() > 40) loop.flown.pop_front();
     }
+    if (config.motion.space_time_retreat) recordTrail(loop.trail, p);
     if (d.command == Command::Backoff) {
       publishBackoff(p, snapshot, loop.flown);
       return;
@@ -806,8 +831,14 @@ struct Executive::Impl {
     // The estimator sees the movers predicted along their velocity (the same snapshot the
     // planner gets, each mover plan_margin_m wider); no check while a retry waits.
     const ObstacleQueryPtr mapped = snapshot;
-    if (timed_plan && (now > timed_plan->endTime() ||
-                       timed_plan->project(p) >= timed_plan->length() - config.estimator.delta_m))
+    // A retreat's schedule ends at its waiting place (the way back is then checked as any
+    // T_online is, and replanned if a mover still blocks it); delta_m before it would turn the
+    // vehicle back while it still moves towards the place.
+    constexpr double kRetreatArrivedM = 0.25;
+    if (timed_plan &&
+        (now > timed_plan->endTime() ||
+         timed_plan->project(p) >=
+             timed_plan->length() - (timed_retreat ? kRetreatArrivedM : config.estimator.delta_m)))
       timed_plan.reset();  // its schedule is over: the usual arrival times again
     if (config.motion.enabled && snapshot)
       // Under a timed plan the movers' own points in the map are theirs, not static: the
@@ -823,7 +854,7 @@ struct Executive::Impl {
     const EstimatorUpdate update = est.update(p, checked, goal_map.get());
     if (checked && !update.conflict) replans.conflictGone();
     if (update.request && !update.done && update.error.empty())
-      postRequest(update, mapped, snapshot, std::move(tracked), p, odom->velocity_mps, now);
+      postRequest(update, mapped, snapshot, std::move(tracked), p, odom->velocity_mps, now, loop.trail);
     Decision after = afterEstimator(loop.memory, update, now, config);
     apply(after, loop.memory);
     if (after.command == Command::Hold) {
@@ -1012,6 +1043,7 @@ struct Executive::Impl {
     result.cloud_to_map_ms = cloud_to_map_ms.get();
     result.planner_failures = planner_failures;
     result.timed_replans = timed_replans;
+    result.retreat_replans = retreat_replans;
     result.waited_s = waited_s;
     return result;
   }

@@ -52,6 +52,7 @@ std::string summaryJson(const MissionResult& r) {
   j["replan_failures"] = r.replan_failures;
   j["timed_replans"] = r.run.timed_replans;
   j["waited_s"] = jsonNumber(r.run.waited_s);
+  j["retreat_replans"] = r.run.retreat_replans;
   j["replan_latency_ms"] = {{"p50", jsonNumber(r.replan_latency_ms.p50)},
                             {"p99", jsonNumber(r.replan_latency_ms.p99)},
                             {"max", jsonNumber(r.replan_latency_ms.max)},

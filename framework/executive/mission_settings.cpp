@@ -241,6 +241,17 @@ const SettingTable<MotionConfig>& motionSettings() {
       {"space_time_detour_limit_s", &M::space_time_detour_limit_s, "s", 0.001, 100,
        "the planner's time limit for that way round (a timed plan is at hand: a long search only adds "
        "latency)"},
+      {"space_time_retreat", &M::space_time_retreat, "", -kInf, kInf,
+       "true: with no safe place to stand along the path (a mover coming down it), retreat along the "
+       "flown trail or into a side pocket to a place clear of every mover's predicted sweep and wait "
+       "there; a replan from there goes on once the mover has passed (needs `space_time` on)"},
+      {"space_time_retreat_max_m", &M::space_time_retreat_max_m, "m", 0.5, 100,
+       "the longest retreat along the flown trail (the trail holds the last 30 m)"},
+      {"space_time_pocket_m", &M::space_time_pocket_m, "m", 0.0, 20,
+       "a side pocket's offset to either side of the trail, reached at 45° going back (0: retreat along "
+       "the trail only)"},
+      {"space_time_retreat_detour_limit_s", &M::space_time_retreat_detour_limit_s, "s", 0.001, 100,
+       "the planner's time limit for a way round when a retreat is at hand"},
   };
   return table;
 }
@@ -288,6 +299,8 @@ void MotionConfig::validate() const {
   if (space_time != "off" && space_time != "fallback" && space_time != "first")
     throw std::invalid_argument("motion: space_time must be off, fallback or first, not '" + space_time +
                                 "'");
+  if (space_time_retreat && space_time == "off")
+    throw std::invalid_argument("motion: space_time_retreat needs space_time first or fallback, not off");
 }
 
 void ExecutiveConfig::validate() const {

@@ -6,7 +6,6 @@
 
 namespace mavplan::executive {
 
-namespace {
 // The plain body on the first stretch only when the vehicle already sits inside the margin (its
 // way out), as the estimator's conflict check has it. With the plain body there always, a
 // T_online whose first stretch grazed a trunk within the margin was free here and in conflict
@@ -19,7 +18,6 @@ bool freeOfTheMap(const Path3& path, const ObstacleQuery& map, const RobotBody& 
     if (!map.isSegmentFree(path[i], path[i + 1], i == 0 && inside_margin ? plain : inflated)) return false;
   return true;
 }
-}  // namespace
 
 SpeedProfileLimits speedProfileLimits(const ControllerConfig& controller, const MotionConfig& motion) {
   SpeedProfileLimits limits;
@@ -61,10 +59,39 @@ ReplanOutcome spaceTimeReplan(const Replanner& replanner, const SpaceTimeInput& 
     out.message = "space-time: T_online is blocked by the map";
     return out;
   }
+  // A path that turns back (a retreat being flown: T_online goes to its waiting place and back)
+  // is timed to the turn, where the vehicle must be at rest; the rest is flown after it.
+  const std::size_t cusp = firstCusp(path);
+  const bool turns_back = motion.space_time_retreat && cusp < path.size();
+  const Path3 timed_path =
+      turns_back ? Path3(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(cusp) + 1) : path;
   std::string why;
-  auto profile = planSpeedProfile(path, in.movers, in.now_s, in.speed_mps, in.body.boundingRadius(), motion,
-                                  limits, &why);
-  out.planner_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double body_r = in.body.boundingRadius();
+  auto profile =
+      turns_back
+          ? planStopProfile(timed_path, in.movers, in.now_s, in.speed_mps, body_r, motion, limits, &why)
+          : planSpeedProfile(timed_path, in.movers, in.now_s, in.speed_mps, body_r, motion, limits, &why);
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
+  if (motion.space_time_retreat) {
+    // No safe place ahead, or only one that the mover reaches once it comes on past the horizon
+    // (the search holds it there; a head-on mover walks into the wait): go back instead, if
+    // there is a place to wait that holds.
+    const bool stands = profile && profile->samples().back().s_m < profile->length() - 1e-6;
+    const bool stands_in_the_way =
+        profile && (stands || turns_back) &&
+        !clearToWait(profile->pointAt(profile->samples().back().s_m), in, motion, limits);
+    if ((!profile && why.rfind("no safe place to stand", 0) == 0) || stands_in_the_way) {
+      ReplanOutcome back = retreatReplan(in, motion, limits);
+      back.planner_time_s += out.planner_time_s + elapsed();
+      if (back.solved || !profile) {
+        if (!back.solved) back.message = "space-time: " + why + "; " + back.message;
+        return back;
+      }
+    }
+  }
+  out.planner_time_s += elapsed();
   if (!profile) {
     out.message = "space-time: " + why;
     return out;
@@ -75,7 +102,8 @@ ReplanOutcome spaceTimeReplan(const Replanner& replanner, const SpaceTimeInput& 
                 profile->plannedWaitS());
   out.solved = true;
   out.solved_by = b;
-  out.path = profile->path();
+  out.path = path;
+  out.retreat = turns_back;  // flown as a retreat: to the turn on its schedule, then on
   out.profile = std::make_shared<const SpeedProfile>(std::move(*profile));
   return out;
 }

@@ -175,10 +175,14 @@ class Search {
 };
 }  // namespace
 
-std::optional<SpeedProfile> planSpeedProfile(const Path3& path, const std::vector<MovingObstacle>& movers,
-                                             double now_s, double start_speed_mps, double body_radius_m,
-                                             const MotionConfig& motion, const SpeedProfileLimits& limits,
-                                             std::string* why) {
+namespace {
+// The lattice search of planSpeedProfile and planStopProfile. With stop_at_end, the end of the
+// path is entered only at rest and nothing passes it; the answer is then always the furthest
+// standstill at the last step (the end itself when the vehicle can get there and stay).
+std::optional<SpeedProfile> searchProfile(const Path3& path, const std::vector<MovingObstacle>& movers,
+                                          double now_s, double start_speed_mps, double body_radius_m,
+                                          const MotionConfig& motion, const SpeedProfileLimits& limits,
+                                          std::string* why, bool stop_at_end) {
   auto fail = [&](const std::string& reason) -> std::optional<SpeedProfile> {
     if (why) *why = reason;
     return std::nullopt;
@@ -196,10 +200,14 @@ std::optional<SpeedProfile> planSpeedProfile(const Path3& path, const std::vecto
       1, static_cast<int>(std::ceil(limits.max_speed_mps / (limits.max_accel_mps2 * limits.step_s))));
   const double dv = limits.max_speed_mps / nv, dt = dv / limits.max_accel_mps2, unit = 0.5 * dv * dt;
   const int steps = std::max(1, static_cast<int>(std::ceil(limits.max_time_s / dt)));
-  const long goal = static_cast<long>(std::ceil(length / unit));
+  long goal = static_cast<long>(std::ceil(length / unit));
   if (goal > 2'000'000) return fail("the path is too long to time");
   if (nv > 100) return fail("max_speed_mps / (max_accel_mps2 * step_s) must be at most 100");
   const int v0 = std::clamp(static_cast<int>(std::lround(std::max(0.0, start_speed_mps) / dv)), 0, nv);
+  // Coming to rest, the arc length covered from the start has v0's parity (s = v0 + v_n +
+  // 2·(the speeds between)): a stop at the end needs an end of that parity, a unit (about 2 cm)
+  // further at most.
+  if (stop_at_end && (goal - v0) % 2 != 0) ++goal;
   const int width = nv + 1;
   Search search(geometry, movers, now_s, body_radius_m, motion, limits, dt, steps);
   auto cellOf = [&](long s) { return static_cast<int>(std::min(length, s * unit) / limits.cell_m); };
@@ -217,17 +225,23 @@ std::optional<SpeedProfile> planSpeedProfile(const Path3& path, const std::vecto
   state[0].assign(width, kUnreached);
   extent[0] = 1;
   state[0][v0] = kReached;
+  // With stop_at_end the lattice holds arc lengths up to the end itself, entered only at rest.
+  const long last = stop_at_end ? goal + 1 : goal;
+  auto allowed = [&](long ns, int next_v) {
+    return !stop_at_end || ns < goal || (ns == goal && next_v == 0);
+  };
   // The step from (s, v) at step k to speed next_v stays out of blocked cells: every cell it
   // touches, over the whole step.
   auto stepFree = [&](int k, long s, int v, int next_v) {
     const long ns = s + v + next_v;
+    if (!allowed(ns, next_v)) return false;
     for (int c = cellOf(s); c <= cellOf(std::min(ns, goal)); ++c)
       if (search.blocked(c, k)) return false;
     return true;
   };
   int end_k = -1;  // the step of the earliest arrival at the goal
   for (int k = 0; k < steps && end_k < 0; ++k) {
-    extent[k + 1] = std::min(goal, extent[k] + 2L * nv);
+    extent[k + 1] = std::min(last, extent[k] + 2L * nv);
     state[k + 1].assign(static_cast<std::size_t>(extent[k + 1]) * width, kUnreached);
     for (long s = 0; s < extent[k]; ++s)
       for (int v = 0; v <= nv; ++v) {
@@ -235,7 +249,7 @@ std::optional<SpeedProfile> planSpeedProfile(const Path3& path, const std::vecto
         for (int next_v = std::max(0, v - 1); next_v <= std::min(nv, v + 1); ++next_v) {
           if (!stepFree(k, s, v, next_v)) continue;
           const long ns = s + v + next_v;
-          if (ns >= goal)
+          if (!stop_at_end && ns >= goal)
             end_k = k + 1;
           else
             state[k + 1][ns * width + next_v] = kReached;
@@ -256,7 +270,7 @@ std::optional<SpeedProfile> planSpeedProfile(const Path3& path, const std::vecto
   auto leadsToEnd = [&](int k, long s, int v, int next_v) {
     if (!stepFree(k, s, v, next_v)) return false;
     const long ns = s + v + next_v;
-    if (ns >= goal) return arrives && k + 1 == end_k;
+    if (!stop_at_end && ns >= goal) return arrives && k + 1 == end_k;
     return k + 1 <= end_k && state[k + 1][ns * width + next_v] == kGood;
   };
   for (int k = end_k - 1; k >= 0; --k)
@@ -282,6 +296,21 @@ std::optional<SpeedProfile> planSpeedProfile(const Path3& path, const std::vecto
     samples.push_back({now_s + (k + 1) * dt, std::min(length, s * unit), v * dv});
   }
   return SpeedProfile(path, std::move(samples));
+}
+}  // namespace
+
+std::optional<SpeedProfile> planSpeedProfile(const Path3& path, const std::vector<MovingObstacle>& movers,
+                                             double now_s, double start_speed_mps, double body_radius_m,
+                                             const MotionConfig& motion, const SpeedProfileLimits& limits,
+                                             std::string* why) {
+  return searchProfile(path, movers, now_s, start_speed_mps, body_radius_m, motion, limits, why, false);
+}
+
+std::optional<SpeedProfile> planStopProfile(const Path3& path, const std::vector<MovingObstacle>& movers,
+                                            double now_s, double start_speed_mps, double body_radius_m,
+                                            const MotionConfig& motion, const SpeedProfileLimits& limits,
+                                            std::string* why) {
+  return searchProfile(path, movers, now_s, start_speed_mps, body_radius_m, motion, limits, why, true);
 }
 
 }  // namespace mavplan::executive

@@ -247,8 +247,15 @@ EstimatorUpdate TrajectoryEstimator::update(const Vec3& p_current, const Obstacl
   double along = 0.0;
   Vec3 prev = p_current;
   std::optional<Vec3> conflict;
+  const double cos_cusp = std::cos(2.0);  // firstCusp's turn
+  Vec3 last_dir = Vec3::Zero();
   for (const Vec3& q : online_) {
     const double seg = (q - prev).norm();
+    if (config_.avoid_zone_ends_at_cusp && seg > 1e-9) {
+      const Vec3 dir = (q - prev) / seg;
+      if (last_dir.squaredNorm() > 0.0 && last_dir.dot(dir) < cos_cusp) break;
+      last_dir = dir;
+    }
     const double remaining = config_.obs_avoid_distance_m - along;
     const Vec3 end = seg > remaining ? Vec3(prev + (q - prev) * (remaining / seg)) : q;
     const bool plain_only = exiting_margin && along < config_.margin_exit_m;
@@ -291,15 +298,31 @@ EstimatorUpdate TrajectoryEstimator::update(const Vec3& p_current, const Obstacl
   return out;
 }
 
+std::size_t firstCusp(const Path3& path, double min_turn_rad) {
+  const double cos_min = std::cos(min_turn_rad);
+  std::size_t from = 0;  // the start of the last non-zero segment before vertex i
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    const Vec3 in = path[i] - path[from], out = path[i + 1] - path[i];
+    if (in.norm() < 1e-9) continue;
+    if (out.norm() < 1e-9) continue;
+    if (in.normalized().dot(out.normalized()) < cos_min) return i;
+    from = i;
+  }
+  return path.size();
+}
+
 bool TrajectoryEstimator::applyReplan(std::uint64_t id, const Path3& projected, const Vec3& p_current) {
   if (!pending_ || pending_->id != id) return false;
   const Vec3 goal = pending_->goal;
   pending_.reset();
   if (projected.size() < 2) return false;
   Path3 dense = densify(projected, config_.split_distance_m);
-  // Points the vehicle has already passed (it may have kept flying) are dropped.
+  // Points the vehicle has already passed (it may have kept flying) are dropped: the nearest is
+  // looked for before the path's first cusp only, as a point on the way back of a path that
+  // turns back may be nearer (it would drop the whole retreat).
   std::size_t closest = 0;
-  for (std::size_t i = 1; i < dense.size(); ++i)
+  const std::size_t searched = std::min(dense.size(), firstCusp(dense) + 1);
+  for (std::size_t i = 1; i < searched; ++i)
     if ((dense[i] - p_current).norm() < (dense[closest] - p_current).norm()) closest = i;
   // Keep what the window gained after the request's goal (it slid while the planner ran).
   std::deque<Vec3> tail;

@@ -99,6 +99,9 @@ struct ReplanOutcome {
   std::string message;
   // A space-time plan: `path` flown on this schedule (null: at the usual speed).
   std::shared_ptr<const SpeedProfile> profile;
+  // A retreat (space_time.hpp): `profile` covers only the way to the waiting place, where `path`
+  // turns back.
+  bool retreat = false;
 };
 using Replanner = std::function<ReplanOutcome(const ReplanRequest&, const ObstacleQueryPtr& snapshot)>;
 
@@ -181,9 +184,10 @@ struct ExecutiveResult {
   double takeoff_s = 0.0, end_s = 0.0;  // clock
   std::size_t clouds = 0;
   std::size_t planner_failures = 0;
-  std::size_t timed_replans = 0;  // applied space-time plans (speed_profile.hpp)
-  double waited_s = 0.0;          // clock time standing still on their schedules
-  Percentiles cloud_to_map_ms;    // a scan's stamp to its points in the map (wall), every scan
+  std::size_t timed_replans = 0;    // applied space-time plans (speed_profile.hpp)
+  double waited_s = 0.0;            // clock time standing still on their schedules
+  std::size_t retreat_replans = 0;  // applied space-time retreats (space_time.hpp)
+  Percentiles cloud_to_map_ms;      // a scan's stamp to its points in the map (wall), every scan
 };
 
 struct Progress {

@@ -114,6 +114,19 @@ struct MotionConfig {
   // ... and gives the planner at most this long for it: with a timed plan at hand, a slow search
   // for a way round only adds latency (a failed attempt used to cost the full time limit).
   double space_time_detour_limit_s = 0.02;
+  // With no safe place to stand along the path (a mover coming down a corridor, or head-on
+  // along it), the stage times a retreat instead: back along the flown trail, or into a side
+  // pocket off it, to a place clear of every mover's predicted sweep, where the vehicle waits;
+  // a replan from there takes it on once the mover has passed (space_time.hpp). Off by default
+  // until a campaign A/B has judged it (docs/space_time.md).
+  bool space_time_retreat = false;
+  double space_time_retreat_max_m = 15.0;  // the longest retreat along the trail (it holds 30 m)
+  // A side pocket's offset to either side of the trail, reached at 45° going back (0: the
+  // trail only). 3 m clears a mover on the route: its offset, radius, the body and the margin.
+  double space_time_pocket_m = 3.0;
+  // The planner's time limit for a way round when a retreat is at hand (a failed search is
+  // latency added to the retreat).
+  double space_time_retreat_detour_limit_s = 0.005;
   void validate() const;  // std::invalid_argument naming the bad field
 };
 

@@ -85,4 +85,14 @@ std::optional<SpeedProfile> planSpeedProfile(const Path3& path, const std::vecto
                                              const MotionConfig& motion, const SpeedProfileLimits& limits,
                                              std::string* why = nullptr);
 
+// The same search along a path that must end at rest: the vehicle comes to a stop at the path's
+// end and stands there to max_time_s (the end is never passed, or entered moving), or, when it
+// cannot get there or stay there, at the furthest safe place before it (nullopt: none, or the
+// start is blocked). The space-time stage's retreat (space_time.hpp) goes back to a place of
+// this kind to wait.
+std::optional<SpeedProfile> planStopProfile(const Path3& path, const std::vector<MovingObstacle>& movers,
+                                            double now_s, double start_speed_mps, double body_radius_m,
+                                            const MotionConfig& motion, const SpeedProfileLimits& limits,
+                                            std::string* why = nullptr);
+
 }  // namespace mavplan::executive

@@ -31,6 +31,12 @@ struct EstimatorConfig {
   // the plain body until it first reaches a point clear of the margin. Without this the replan's
   // own exit hop is a conflict at 0 m, and the vehicle replans forever in place.
   double margin_exit_m = 1.5;
+  // The avoid zone ends where T_online turns back (firstCusp): the vehicle comes to rest there,
+  // and what follows is checked once it has turned. Set by the executive when space-time
+  // retreats are on (motion.space_time_retreat): a retreat's way back passes where the vehicle
+  // is now, and judged now by its schedule's early times there it is in conflict at once with
+  // the very mover it retreats from. Not a mission key.
+  bool avoid_zone_ends_at_cusp = false;
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -43,6 +49,11 @@ Path3 splitWaypoints(const Path3& waypoints, double split_distance_m);
 // Reads waypoints from a CSV file of `x,y,z` rows (an optional header row of non-numbers is
 // skipped; '#' starts a comment). Throws ConfigError naming file:line on bad rows.
 Path3 readWaypointsCsv(const std::string& path);
+
+// The index of the first vertex of `path` where it turns back on itself (its direction turns by
+// more than min_turn_rad), or path.size() when it never does. A replan that retreats and comes
+// back (space_time.hpp) has one; points past it revisit points before it.
+std::size_t firstCusp(const Path3& path, double min_turn_rad = 2.0);
 
 struct ReplanRequest {
   std::uint64_t id = 0;
@@ -106,7 +117,8 @@ class TrajectoryEstimator {
   // `goal_map` (optional): the map without the movers. A goal blocked in `snapshot` but free in
   // it is blocked by movers only, which a timed plan can wait out: the request goes ahead
   // (space_time.hpp) instead of failing with "the end of the trajectory is inside an obstacle".
-  EstimatorUpdate update(const Vec3& p_current, const ObstacleQuery* snapshot, const ObstacleQuery* goal_map = nullptr);
+  EstimatorUpdate update(const Vec3& p_current, const ObstacleQuery* snapshot,
+                         const ObstacleQuery* goal_map = nullptr);
 
   // The planner's answer to request `id` (stale ids are ignored, returning false):
   // `projected` (smoothed, from the request start to its goal) replaces T_online, resampled so
