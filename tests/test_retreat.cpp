@@ -207,7 +207,7 @@ TEST(SpaceTime, AVehicleMovingOnBrakesAheadBeforeItsRetreatStarts) {
   EXPECT_NEAR((p.path()[1] - in.request.start).norm(), 0.0, 1e-9);
   EXPECT_LT(p.path().back().x(), 6.0);
   EXPECT_NEAR((on.path.front() - p.path().front()).norm(), 0.0, 1e-9);
-  // Moving back along the trail already: no stub, the schedule starts at once at that speed.
+  // Moving back along the trail already: no braking stretch, the schedule starts at once.
   in.velocity_mps = Vec3(-1.0, 0, 0);
   const ReplanOutcome along = retreatReplan(in, retreatMotion(true), limits());
   ASSERT_TRUE(along.solved) << along.message;

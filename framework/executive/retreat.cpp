@@ -33,22 +33,6 @@ constexpr double kBaseSpacingM = 1.0;  // candidate waiting places along the tra
 constexpr double kStandBeyondS = 2.0;  // a waiting place stays clear this long past the horizon
 constexpr double kMaxTurnRad = 2.0;    // the profile search cannot stop for sharper turns
 constexpr int kRetreatTries = 2;       // candidates timed (a count, not a time: lock-step replays)
-constexpr double kSampleM = 0.1;       // the stub is checked against the movers this finely
-
-// No mover (of a height range the body meets) comes within its radius + reach_m of the stretch
-// a-b while it sweeps from now_s + t0_s to now_s + t1_s.
-bool clearOfMovers(const std::vector<MovingObstacle>& movers, double now_s, double t0_s, double t1_s,
-                   const Vec3& a, const Vec3& b, double reach_m) {
-  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kSampleM)));
-  for (const MovingObstacle& m : movers) {
-    if (std::max(a.z(), b.z()) < m.z_min - reach_m || std::min(a.z(), b.z()) > m.z_max + reach_m) continue;
-    for (int i = 0; i <= n; ++i)
-      if (sweepDistance2d(m, now_s, t0_s, t1_s, a + (b - a) * (double(i) / n)) < m.radius_m + reach_m)
-        return false;
-  }
-  return true;
-}
-
 // The point at arc length s along `path`, and the index of the segment holding it.
 Vec3 pointAlong(const Path3& path, double s, std::size_t* segment) {
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
@@ -64,7 +48,7 @@ Vec3 pointAlong(const Path3& path, double s, std::size_t* segment) {
 }
 
 struct Candidate {
-  Path3 way;  // P_current (after the stub) to the waiting place
+  Path3 way;  // P_current (after the braking stretch) to the waiting place
   bool pocket = false;
   double back_m = 0.0;           // along the trail to its base
   std::size_t base_segment = 0;  // the segment of the trail holding the base
@@ -101,7 +85,12 @@ std::vector<Candidate> candidates(const Path3& behind, double max_m, double pock
 bool clearToWait(const Vec3& at, const SpaceTimeInput& in, const MotionConfig& motion,
                  const SpeedProfileLimits& limits) {
   const double reach = in.body.boundingRadius() + limits.margin_m + 0.5 * limits.cell_m;
-  return clearOfMovers(in.movers, in.now_s, 0.0, motion.prediction_horizon_s + kStandBeyondS, at, at, reach);
+  const double until_s = motion.prediction_horizon_s + kStandBeyondS;
+  for (const MovingObstacle& m : in.movers) {
+    if (at.z() < m.z_min - reach || at.z() > m.z_max + reach) continue;  // above or below it
+    if (sweepDistance2d(m, in.now_s, 0.0, until_s, at) < m.radius_m + reach) return false;
+  }
+  return true;
 }
 
 ReplanOutcome retreatReplan(const SpaceTimeInput& in, const MotionConfig& motion,
@@ -120,10 +109,10 @@ ReplanOutcome retreatReplan(const SpaceTimeInput& in, const MotionConfig& motion
   const double body_r = in.body.boundingRadius();
   const RobotBody inflated_body = inflated(in.body, in.safety_margin_m);
 
-  // Moving away from the way back: brake first, along the velocity (a stub the path starts on,
+  // Moving away from the way back: brake first, along the velocity (a stretch the path starts on,
   // the schedule starting at its end once the vehicle can have stopped there). Moving along it:
   // the schedule starts at once at that speed.
-  Path3 stub;
+  Path3 braking;
   double delay_s = 0.0, start_speed = 0.0;
   const Vec3 first_back = in.behind[1] - p;
   if (first_back.norm() < 1e-6) return fail("the flown trail starts where the vehicle is");
@@ -135,14 +124,14 @@ ReplanOutcome retreatReplan(const SpaceTimeInput& in, const MotionConfig& motion
     const double a = in.brake_mps2 > 0.0 ? in.brake_mps2 : limits.max_accel_mps2;
     const Vec3 stop = p + in.velocity_mps / speed * (speed * kResponseLagS + speed * speed / (2.0 * a));
     delay_s = kResponseLagS + speed / a;
-    stub.push_back(stop);
+    braking.push_back(stop);
   } else if (speed > 0.1) {
     start_speed = in.velocity_mps.dot(back_dir);
   }
 
-  // The trail's segments free of the map (as freeOfTheMap judges a path starting with the stub):
-  // checked once, not per candidate.
-  Path3 back_way = stub;
+  // The trail's segments free of the map, as freeOfTheMap judges a path starting with the
+  // braking stretch: checked once, not per candidate.
+  Path3 back_way = braking;
   back_way.insert(back_way.end(), in.behind.begin(), in.behind.end());
   const bool inside_margin = !in.mapped->isFree(back_way.front(), inflated_body);
   auto segmentFree = [&](const Vec3& a, const Vec3& b, bool first) {
@@ -153,10 +142,10 @@ ReplanOutcome retreatReplan(const SpaceTimeInput& in, const MotionConfig& motion
          back_way[free_segments + 1].allFinite() &&
          segmentFree(back_way[free_segments], back_way[free_segments + 1], free_segments == 0))
     ++free_segments;
-  const std::size_t offset = stub.size();  // trail segment i is back_way segment i + offset
+  const std::size_t offset = braking.size();  // trail segment i is back_way segment i + offset
   // The candidate's way free of the map: the trail up to its base, then the pocket leg.
   auto wayFree = [&](const Candidate& c) {
-    if (free_segments < offset) return false;                            // the stub itself is blocked
+    if (free_segments < offset) return false;  // the braking stretch itself is blocked
     const std::size_t trail_points = c.way.size() - (c.pocket ? 1 : 0);  // P_current .. base
     if (free_segments < offset + c.base_segment) return false;
     if (free_segments == offset + c.base_segment && trail_points >= 2 &&
@@ -172,7 +161,7 @@ ReplanOutcome retreatReplan(const SpaceTimeInput& in, const MotionConfig& motion
        candidates(in.behind, motion.space_time_retreat_max_m, motion.space_time_pocket_m, in.known_m)) {
     const Vec3& wait = c.way.back();
     if (!clearToWait(wait, in, motion, limits)) continue;
-    Path3 path = stub;
+    Path3 path = braking;
     path.insert(path.end(), c.way.begin(), c.way.end());
     if (firstCusp(path, kMaxTurnRad) < path.size() || !wayFree(c)) continue;
     if (tried++ == kRetreatTries) break;

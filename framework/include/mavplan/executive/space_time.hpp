@@ -40,7 +40,7 @@ ReplanOutcome spaceTimeReplan(const Replanner& replanner, const SpaceTimeInput& 
                               bool plan_spatially);
 
 // The retreat, when no safe place to stand exists along the path ahead: the vehicle brakes (a
-// stub ahead along its velocity, where the schedule starts), then goes back along
+// stretch ahead along its velocity, where the schedule starts), then goes back along
 // in.behind, to a point of it or into a side pocket off it (space_time_pocket_m to one side,
 // reached at 45° going back), and stops there: a place clear of every mover's sweep until 2 s
 // past the prediction horizon, free of the map for the inflated body, the way there turning by
