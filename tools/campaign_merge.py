@@ -6,6 +6,7 @@ flights with replan p99 < 20 ms, the worst flight's p99; then every flight that 
 target, with its shard, commit, picture and why (from each shard's own table).
 
   tools/campaign_merge.py > docs/campaign/real_time.md
+  tools/campaign_merge.py --svg docs/campaign/real_time.svg > docs/campaign/real_time.md   # and a picture
 
 Shards flown at different commits are merged as they are: the table says which commits.
 Prediction errors and phantom tracks are left to the lock-step table (one commit, the same
@@ -70,7 +71,37 @@ def misses(table_md, shard_dir):
     return out
 
 
+def write_svg(path, fam):
+    """Per family, a bar of its flights: green with replan p99 < 20 ms, amber without; a red
+    mark per flight with a collision; the longest hold at the end of the bar."""
+    row, left, scale = 22, 120, 6.0
+    width = left + scale * max(e["flights"] for e in fam.values()) + 190
+    height = row * (len(fam) + 2) + 10
+    out = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" '
+           'font-size="12">' % (width, height),
+           '<rect width="100%" height="100%" fill="white"/>',
+           '<text x="8" y="16" font-weight="bold">Real-time campaign: flights per family</text>',
+           '<text x="8" y="%d" fill="#2a8a3e">green: replan p99 &lt; 20 ms</text>' % (height - 8),
+           '<text x="190" y="%d" fill="#d98c00">amber: p99 over 20 ms</text>' % (height - 8),
+           '<text x="360" y="%d" fill="#c62828">red: a collision</text>' % (height - 8)]
+    for i, family in enumerate(sorted(fam)):
+        e = fam[family]
+        y = row * (i + 1) + 6
+        fast_w, slow_w = scale * e["fast"], scale * (e["flights"] - e["fast"])
+        out.append('<text x="%d" y="%d" text-anchor="end">%s</text>' % (left - 6, y + 13, family))
+        out.append('<rect x="%d" y="%d" width="%.1f" height="16" fill="#2a8a3e"/>' % (left, y, fast_w))
+        out.append('<rect x="%.1f" y="%d" width="%.1f" height="16" fill="#d98c00"/>' % (left + fast_w, y, slow_w))
+        for k in range(e["coll"]):
+            out.append('<rect x="%.1f" y="%d" width="4" height="16" fill="#c62828"/>' % (left + 2 + 6 * k, y))
+        out.append('<text x="%.1f" y="%d">%d/%d, hold %.2f s</text>' % (
+            left + fast_w + slow_w + 6, y + 13, e["fast"], e["flights"], e["hold"]))
+    out.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
+
+
 def main():
+    svg = sys.argv[sys.argv.index("--svg") + 1] if "--svg" in sys.argv else None
     shards = shard_dirs()
     if not shards:
         sys.exit("campaign_merge: no shard under %s/shard_NN/COMMIT/" % ROOT)
@@ -118,6 +149,9 @@ def main():
           "(%.1f %%), longest hold %.2f s.\n" % (
               tot["flights"], tot["goal"], 100.0 * tot["goal"] / tot["flights"], tot["coll"], tot["fast"],
               100.0 * tot["fast"] / tot["flights"], max(e["hold"] for e in fam.values())))
+    if svg:
+        write_svg(svg, fam)
+        print("![flights per family](%s)\n" % os.path.relpath(svg, ROOT))
     print("## Every flight that misses a target\n")
     print("From each shard's own table (`tools/campaign_table.py`); the picture is the flight's "
           "`flight.svg` where the shard kept it.\n")
