@@ -127,6 +127,8 @@ def main():
         for family, seed, link, what in misses(os.path.join(d, "table_motion_on.md"), d):
             listed.append((family, seed, shard, commit, link, what))
 
+    if not fam:
+        sys.exit("campaign_merge: the shards' results_motion_on.csv files hold no flight")
     commits = sorted({c for _, c, _ in shards}, key=lambda c: min(s for s, cc, _ in shards if cc == c))
     n = sum(e["flights"] for e in fam.values())
     print("# The real-time campaign, shard by shard merged (issue 15)\n")
