@@ -27,6 +27,9 @@ def shard_dirs():
     out = []
     for d in sorted(glob.glob(os.path.join(ROOT, "shard_*", "*", "results_motion_on.csv"))):
         d = os.path.dirname(d)
+        if not os.path.exists(os.path.join(d, "table_motion_on.md")):
+            sys.exit("campaign_merge: %s has results_motion_on.csv but no table_motion_on.md "
+                     "(tools/campaign_table.py writes it)" % d)
         shard = int(re.search(r"shard_(\d+)", d).group(1))
         out.append((shard, os.path.basename(d), d))
     shards = [s for s, _, _ in out]
